@@ -1,0 +1,7 @@
+# The paper's runs: read by dvc.yaml (stage simulate, foreach) and by the metrics / figures / report stages.
+# Add a run here (and its experiment/controller configs) and `make reproduce` picks it up.
+runs:
+  s2_run1-agat_exact: {experiment: s2_run1, controller: agat_exact}
+  s2_run1-agat_printed: {experiment: s2_run1, controller: agat_printed}
+  s2_run2-agat_exact: {experiment: s2_run2, controller: agat_exact}
+  s2_run2-agat_printed: {experiment: s2_run2, controller: agat_printed}

@@ -1,0 +1,61 @@
+"""Metrics of one run from its trajectory columns (pure functions; DESIGN "Conventions" fixes the keys)."""
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+METRIC_KEYS = (
+    "status", "t_end", "error_t1", "error_t2", "error_t5", "error_t10", "error_t20", "t_settle",
+    "u_peak", "u_l2sq", "u_l1", "drift_max", "lyapunov_max_increase", "config_hash",
+)
+ERROR_TIMES = (1, 2, 5, 10, 20)
+SETTLE_THRESHOLD = 1e-3
+
+
+def error_at(t: np.ndarray, error: np.ndarray, when: float, t_end: float) -> float | None:
+    """Tracking error at time ``when`` (linear interpolation on the grid); None past t_end."""
+    if when > t_end + 1e-9 or t.size == 0 or when > t[-1] + 1e-9:
+        return None
+    return float(np.interp(when, t, error))
+
+
+def settling_time(t: np.ndarray, error: np.ndarray, status: str, threshold: float = SETTLE_THRESHOLD) -> float | None:
+    """First grid time after which the error stays below ``threshold`` until the horizon.
+
+    None if it never does, or if the run did not reach the horizon (a run that broke down has no "stays").
+    """
+    if status != "ok" or t.size == 0:
+        return None
+    above = np.flatnonzero(~(error < threshold))
+    if above.size == 0:
+        return float(t[0])
+    last = above[-1]
+    return None if last == t.size - 1 else float(t[last + 1])
+
+
+def trapezoid(y: np.ndarray, t: np.ndarray) -> float:
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t))) if t.size > 1 else 0.0
+
+
+def run_metrics(columns: Mapping[str, np.ndarray], status: str, t_end: float, config_hash: str) -> dict:
+    """The flat metrics record of one run (keys ``METRIC_KEYS``)."""
+    t = np.asarray(columns["t"], dtype=float)
+    err = np.asarray(columns["error"], dtype=float)
+    un = np.asarray(columns["u_norm"], dtype=float)
+    lyap = np.asarray(columns["lyapunov"], dtype=float)
+    finite = np.isfinite(un)
+    steps = np.diff(lyap[np.isfinite(lyap)])
+    rec = {
+        "status": status,
+        "t_end": float(t_end),
+        **{f"error_t{w}": error_at(t, err, w, t_end) for w in ERROR_TIMES},
+        "t_settle": settling_time(t, err, status),
+        "u_peak": float(np.max(un[finite])) if finite.any() else None,
+        "u_l2sq": trapezoid(np.where(finite, un, 0.0) ** 2, t),
+        "u_l1": trapezoid(np.where(finite, un, 0.0), t),
+        "drift_max": float(np.nanmax(columns["drift"])) if len(t) else None,
+        "lyapunov_max_increase": float(max(0.0, steps.max())) if steps.size else 0.0,
+        "config_hash": config_hash,
+    }
+    return {k: rec[k] for k in METRIC_KEYS}

@@ -1,0 +1,250 @@
+"""Structured configs (Hydra 1.3 schema) and the one boundary where a composed config becomes a typed ``RunSpec``.
+
+The library below this module never sees Hydra or OmegaConf: it receives frozen dataclasses and numpy arrays.
+Every check names the offending key and value and says how to fix it (``ConfigError``), so stages can print one
+line and exit with status 2 instead of a traceback.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any, List, Mapping, Optional
+
+import numpy as np
+
+try:  # the schema is registered only when Hydra is present (always, in this project's environment)
+    from hydra.core.config_store import ConfigStore
+    from omegaconf import MISSING
+except ImportError:  # pragma: no cover
+    ConfigStore = None
+    MISSING = "???"
+
+POLICIES = ("project", "strict")
+SOLVER_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+class ConfigError(ValueError):
+    """A bad configuration value: ``key = value: problem (fix)``."""
+
+    def __init__(self, key: str, value: Any, problem: str, fix: str = ""):
+        self.key, self.value, self.problem, self.fix = key, value, problem, fix
+        msg = f"{key} = {value!r}: {problem}"
+        if fix:
+            msg += f" ({fix})"
+        super().__init__(msg)
+
+
+# ------------------------------------------------------------------------------------------------ Hydra schema --
+@dataclass
+class SolverConfig:
+    name: str = "dop853"
+    method: str = "DOP853"
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    reproject_every: float = 0.5  # s: the state is projected back onto the manifold between chunks this long
+
+
+@dataclass
+class ControllerConfig:
+    name: str = MISSING
+    law: str = "agat"  # agat | agat_lie | bullo_murray
+    variant: str = "exact"  # exact | printed (law agat)
+    kp: float = MISSING
+    f_diss: Any = MISSING  # a number (S², L) or a list (diagonal, SO(3))
+    u_max: float = 1e6
+    p: Optional[List[float]] = None  # diagonal of P in ψ(E) = tr(P(I − E)) (SO(3))
+
+
+@dataclass
+class RunConfig:
+    experiment: Any = MISSING
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    solver: SolverConfig = field(default_factory=SolverConfig)
+    inertia: Any = None
+    horizon: float = 20.0
+    output_dt: float = 0.001
+    initial_state_policy: str = "project"
+    results_dir: str = "results"
+    run_id: str = "${experiment.name}-${controller.name}"
+    progress: bool = True
+
+
+def register_schema() -> None:
+    if ConfigStore is not None:
+        ConfigStore.instance().store(name="base_config", node=RunConfig)
+
+
+register_schema()
+
+
+# ------------------------------------------------------------------------------------------------- typed specs --
+@dataclass(frozen=True)
+class SolverSpec:
+    name: str
+    method: str
+    rtol: float
+    atol: float
+    reproject_every: float
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    name: str
+    law: str
+    variant: str
+    kp: float
+    f_diss: Any  # float, or tuple of floats for a diagonal
+    u_max: float
+    p: Optional[tuple] = None
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    run_id: str
+    family: str
+    experiment: Any  # the family's frozen experiment dataclass
+    controller: ControllerSpec
+    solver: SolverSpec
+    horizon: float
+    output_dt: float
+    initial_state_policy: str
+    inertia: Any = None
+
+
+# ------------------------------------------------------------------------------------------------- validators --
+def finite_number(key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(key, value, "expected a number", f"set {key}=<number>")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ConfigError(key, value, "must be finite (no NaN or inf)", f"set {key}=<finite number>")
+    return x
+
+
+def positive(key: str, value: Any) -> float:
+    x = finite_number(key, value)
+    if x <= 0:
+        raise ConfigError(key, value, "must be > 0", f"set {key}=<positive number>")
+    return x
+
+
+def vector(key: str, value: Any, n: int) -> tuple[float, ...]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+        raise ConfigError(key, value, f"expected a list of {n} numbers", f"set {key}=[{', '.join(['x'] * n)}]")
+    items = list(value)
+    if len(items) != n:
+        raise ConfigError(key, items, f"expected {n} numbers, got {len(items)}", f"give {key} exactly {n} entries")
+    return tuple(finite_number(f"{key}[{i}]", x) for i, x in enumerate(items))
+
+
+def matrix(key: str, value: Any, n: int) -> np.ndarray:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != n:
+        raise ConfigError(key, value, f"expected a {n}×{n} matrix (list of {n} rows)")
+    return np.array([vector(f"{key}[{i}]", row, n) for i, row in enumerate(value)])
+
+
+def choice(key: str, value: Any, options: tuple[str, ...]) -> str:
+    if value not in options:
+        raise ConfigError(key, value, f"expected one of {', '.join(options)}")
+    return str(value)
+
+
+def to_plain(cfg: Any) -> Any:
+    """OmegaConf node → plain Python containers (resolved); plain input passes through."""
+    try:
+        from omegaconf import DictConfig, ListConfig, OmegaConf
+
+        if isinstance(cfg, (DictConfig, ListConfig)):
+            return OmegaConf.to_container(cfg, resolve=True, throw_on_missing=False)
+    except ImportError:  # pragma: no cover
+        pass
+    return cfg
+
+
+def config_hash(plain: Mapping) -> str:
+    """sha256 of the resolved config (canonical JSON, sorted keys), first 16 hex digits."""
+    blob = json.dumps(plain, sort_keys=True, separators=(",", ":"), default=str).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]
+
+
+# ---------------------------------------------------------------------------------------------------- boundary --
+def solver_spec(node: Mapping) -> SolverSpec:
+    method = choice("solver.method", node.get("method"), SOLVER_METHODS)
+    return SolverSpec(
+        name=str(node.get("name", method.lower())),
+        method=method,
+        rtol=positive("solver.rtol", node.get("rtol")),
+        atol=positive("solver.atol", node.get("atol")),
+        reproject_every=positive("solver.reproject_every", node.get("reproject_every", 0.5)),
+    )
+
+
+def controller_spec(node: Mapping) -> ControllerSpec:
+    from .families import LAWS
+
+    law = choice("controller.law", node.get("law"), tuple(LAWS))
+    variant = str(node.get("variant", "exact"))
+    if law == "agat":
+        from .control.agat import VARIANTS
+
+        variant = choice("controller.variant", variant, VARIANTS)
+    kp = positive("controller.kp", node.get("kp"))
+    raw_f = node.get("f_diss")
+    if isinstance(raw_f, (list, tuple)):
+        f_diss: Any = vector("controller.f_diss", raw_f, len(raw_f))
+        worst = max(f_diss)
+    else:
+        f_diss = finite_number("controller.f_diss", raw_f)
+        worst = f_diss
+    if worst > 0:
+        raise ConfigError(
+            "controller.f_diss", raw_f, "not dissipative: ⟨F_diss v, v⟩ ≤ 0 needs F_diss ≤ 0", "use a value ≤ 0"
+        )
+    p = node.get("p")
+    p_t = vector("controller.p", p, 3) if p is not None else None
+    if p_t is not None and min(p_t) <= 0:
+        raise ConfigError("controller.p", p, "P must be positive definite (all diagonal entries > 0)")
+    return ControllerSpec(
+        name=str(node.get("name")),
+        law=law,
+        variant=variant,
+        kp=kp,
+        f_diss=f_diss,
+        u_max=positive("controller.u_max", node.get("u_max")),
+        p=p_t,
+    )
+
+
+def run_spec(cfg: Any) -> RunSpec:
+    """Composed config (DictConfig or plain dict) → ``RunSpec``. Raises ``ConfigError`` on any bad value."""
+    from .families import FAMILIES
+
+    plain = to_plain(cfg)
+    exp = plain.get("experiment")
+    if not isinstance(exp, Mapping):
+        raise ConfigError("experiment", exp, "no experiment selected", "pass experiment=<name>, see conf/experiment/")
+    family = choice("experiment.manifold", exp.get("manifold"), tuple(FAMILIES))
+    horizon = positive("horizon", plain.get("horizon"))
+    output_dt = positive("output_dt", plain.get("output_dt"))
+    if output_dt > horizon:
+        raise ConfigError("output_dt", output_dt, f"larger than the horizon {horizon}", "choose output_dt ≤ horizon")
+    controller = controller_spec(plain.get("controller") or {})
+    fam = FAMILIES[family]
+    if controller.law not in fam.LAWS:
+        raise ConfigError(
+            "controller", controller.name, f"law {controller.law!r} is not defined on {family}",
+            f"choose one of the controllers with law in {fam.LAWS}",
+        )
+    return RunSpec(
+        run_id=str(plain.get("run_id")),
+        family=family,
+        experiment=fam.parse_experiment(exp),
+        controller=controller,
+        solver=solver_spec(plain.get("solver") or {}),
+        horizon=horizon,
+        output_dt=output_dt,
+        initial_state_policy=choice("initial_state_policy", plain.get("initial_state_policy"), POLICIES),
+        inertia=fam.parse_inertia(plain.get("inertia")) if hasattr(fam, "parse_inertia") else None,
+    )

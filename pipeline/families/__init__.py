@@ -1,0 +1,18 @@
+"""Experiment families: one module per manifold, each wiring geometry + control + dynamics into a closed loop.
+
+A family module provides:
+  LAWS                          the controller laws defined on it
+  parse_experiment(node)        the ``experiment`` config node → the family's frozen experiment dataclass
+  initial_state(spec)           (x0, corrections) under ``initial_state_policy``
+  build(spec)                   → ``ClosedLoop``
+  observables(spec, t, x, u)    → columns of trajectory.parquet; always ``t``, ``error``, ``u_norm``, ``drift``,
+                                  ``lyapunov`` plus the family's own
+  FIGURES                       the figure makers (see ``pipeline.figures``)
+"""
+from __future__ import annotations
+
+from . import s2
+
+FAMILIES = {"s2": s2}
+
+LAWS = sorted({law for fam in FAMILIES.values() for law in fam.LAWS})

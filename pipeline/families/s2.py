@@ -1,0 +1,142 @@
+"""S² experiments (paper section "AGAT on S²", figures ``fig1``–``fig6``): a spherical pendulum tracking a
+"dummy" spherical pendulum driven by a constant force.
+
+State layout, shape ``(..., 12)``: x = (γ, γ̇, γ_r, γ̇_r).
+System     (eq. ``130``): γ̈ = −|γ̇|² γ + u,            u ∈ T_γS² from Theorem 1 (``thm11``).
+Reference  (eq. ``130``): γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref, u_ref constant.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from ..config import ConfigError, RunSpec, vector
+from ..control.agat import AgatGains, agat_control, closed_loop_lyapunov, error_velocity
+from ..control.error_maps import S2_ERROR_MAP
+from ..control.navigation import HEIGHT_Z
+from ..geometry import sphere
+from ..integrate import ClosedLoop
+from .common import apply_policy, vector_columns
+
+LAWS = ("agat",)
+MANIFOLD = sphere.SPHERE
+ERROR_MAP = S2_ERROR_MAP
+NAVIGATION = HEIGHT_Z
+
+
+@dataclass(frozen=True)
+class S2Experiment:
+    name: str
+    ref_q0: tuple[float, float, float]
+    ref_v0: tuple[float, float, float]
+    ref_u: tuple[float, float, float]
+    sys_q0: tuple[float, float, float]
+    sys_v0: tuple[float, float, float]
+
+
+def parse_experiment(node: Mapping) -> S2Experiment:
+    ref = node.get("reference") or {}
+    sys_ = node.get("system") or {}
+    return S2Experiment(
+        name=str(node.get("name")),
+        ref_q0=vector("experiment.reference.q0", ref.get("q0"), 3),
+        ref_v0=vector("experiment.reference.v0", ref.get("v0"), 3),
+        ref_u=vector("experiment.reference.u", ref.get("u"), 3),
+        sys_q0=vector("experiment.system.q0", sys_.get("q0"), 3),
+        sys_v0=vector("experiment.system.v0", sys_.get("v0"), 3),
+    )
+
+
+def split(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """x ``(..., 12)`` → (γ, γ̇, γ_r, γ̇_r), each ``(..., 3)``."""
+    return x[..., 0:3], x[..., 3:6], x[..., 6:9], x[..., 9:12]
+
+
+def project(x: np.ndarray) -> np.ndarray:
+    q, v, qr, vr = split(np.asarray(x, dtype=float))
+    q, v = sphere.project_state(q, v)
+    qr, vr = sphere.project_state(qr, vr)
+    return np.concatenate([q, v, qr, vr], axis=-1)
+
+
+def drift(x: np.ndarray) -> np.ndarray:
+    """max(| |γ| − 1 |, |⟨γ, γ̇⟩|) over system and reference, shape ``(...)``."""
+    q, v, qr, vr = split(np.asarray(x))
+    return np.max(np.stack([*sphere.drift(q, v), *sphere.drift(qr, vr)]), axis=0)
+
+
+def _state_on_sphere(policy: str, prefix: str, q0, v0) -> tuple[np.ndarray, np.ndarray, list]:
+    q0 = np.asarray(q0, dtype=float)
+    if np.linalg.norm(q0) < 1e-12:
+        raise ConfigError(f"{prefix}.q0", q0.tolist(), "the origin has no nearest point on S²")
+    q, v = sphere.project_state(q0, np.asarray(v0, dtype=float))
+    notes = [
+        apply_policy(policy, f"{prefix}.q0", q0, q, "is not on S² (|q0| ≠ 1)"),
+        apply_policy(policy, f"{prefix}.v0", v0, v, "is not tangent to S² at q0 (⟨q0, v0⟩ ≠ 0)"),
+    ]
+    return q, v, [n for n in notes if n]
+
+
+def initial_state(spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
+    """x0 under ``initial_state_policy`` and the list of corrections made (empty if none)."""
+    e: S2Experiment = spec.experiment
+    q, v, n1 = _state_on_sphere(spec.initial_state_policy, "experiment.system", e.sys_q0, e.sys_v0)
+    qr, vr, n2 = _state_on_sphere(spec.initial_state_policy, "experiment.reference", e.ref_q0, e.ref_v0)
+    return np.concatenate([q, v, qr, vr]), n1 + n2
+
+
+def reference_acceleration(qr: np.ndarray, vr: np.ndarray, u_ref: np.ndarray) -> np.ndarray:
+    """γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref (eq. ``130`` for the dummy pendulum), shape ``(..., 3)``."""
+    return sphere.constraint_acceleration(qr, vr) + sphere.project_tangent(qr, u_ref)
+
+
+def gains(spec: RunSpec) -> AgatGains:
+    return AgatGains(kp=spec.controller.kp, f_diss=float(spec.controller.f_diss))
+
+
+def build(spec: RunSpec) -> ClosedLoop:
+    u_ref = np.asarray(spec.experiment.ref_u, dtype=float)
+    g = gains(spec)
+    variant = spec.controller.variant
+
+    def control(t, x):
+        q, v, qr, vr = split(np.asarray(x))
+        ar = reference_acceleration(qr, vr, u_ref)
+        return agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar)
+
+    def rhs(t, x):
+        q, v, qr, vr = split(x)
+        ar = reference_acceleration(qr, vr, u_ref)
+        u = agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar)
+        a = sphere.constraint_acceleration(q, v) + u
+        return np.concatenate([v, a, vr, ar])
+
+    return ClosedLoop(rhs=rhs, control=control, project=project, drift=drift)
+
+
+def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
+    """Great-circle angle between system and reference (DESIGN "Tracking error"), shape ``(...)``."""
+    return sphere.great_circle_angle(q, qr)
+
+
+def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
+    """Columns of trajectory.parquet for an S² run (grid of K points; arrays ``(K,)``)."""
+    q, v, qr, vr = split(x)
+    E = ERROR_MAP.E(q, qr)
+    Edot = error_velocity(ERROR_MAP, q, v, qr, vr)
+    d_norm, d_tan = sphere.drift(q, v)
+    cols = {"t": t}
+    for name, arr in (("gamma", q), ("dgamma", v), ("gamma_ref", qr), ("dgamma_ref", vr), ("u", u), ("E", E),
+                      ("Edot", Edot)):
+        cols.update(vector_columns(name, arr))
+    cols.update(
+        error=tracking_error(q, qr),
+        u_norm=np.linalg.norm(u, axis=-1),
+        lyapunov=closed_loop_lyapunov(gains(spec), NAVIGATION, E, Edot),
+        drift_norm=d_norm,
+        drift_tangent=d_tan,
+        drift=np.maximum(d_norm, d_tan),
+    )
+    return cols

@@ -1,0 +1,84 @@
+"""Stage ``metrics``: results/runs/<run>/ → results/metrics.json and results/tables/metrics.{csv,md,tex}.
+
+    python -m pipeline.metrics                      # the runs listed in conf/pipeline.yaml
+    python -m pipeline.metrics --runs-dir results/multirun/<sweep> --out results/sweep_<name>   # summarise a sweep
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from . import io
+from .analysis import METRIC_KEYS, run_metrics
+from .tables import to_csv, to_latex, to_markdown
+
+
+class MissingRun(RuntimeError):
+    pass
+
+
+def pipeline_runs(path: Path = Path("conf/pipeline.yaml")) -> list[str]:
+    return list((yaml.safe_load(path.read_text()) or {}).get("runs", {}))
+
+
+def load_run(run_dir: Path) -> tuple[dict, pd.DataFrame]:
+    meta_path, traj_path = run_dir / "meta.json", run_dir / "trajectory.parquet"
+    if not meta_path.exists() or not traj_path.exists():
+        raise MissingRun(
+            f"{run_dir}: no finished simulation (meta.json / trajectory.parquet missing); "
+            f"run `dvc repro` or `python -m pipeline.simulate experiment=… controller=…` first"
+        )
+    return io.read_json(meta_path), pd.read_parquet(traj_path)
+
+
+def metrics_for(run_dirs: dict[str, Path]) -> dict[str, dict]:
+    out = {}
+    for run_id, d in run_dirs.items():
+        meta, traj = load_run(d)
+        cols = {c: traj[c].to_numpy() for c in traj.columns}
+        out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
+    return out
+
+
+def write_outputs(metrics: dict[str, dict], metrics_path: Path, tables_dir: Path) -> None:
+    header = ["run"] + [k for k in METRIC_KEYS if k != "config_hash"]
+    rows = [[run] + [rec[k] for k in header[1:]] for run, rec in metrics.items()]
+    io.write_json(metrics_path, metrics)
+    io.write_text(tables_dir / "metrics.csv", to_csv(header, rows))
+    io.write_text(tables_dir / "metrics.md", to_markdown(header, rows))
+    io.write_text(tables_dir / "metrics.tex", to_latex(header, rows))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--results", default="results", help="results folder (default: results)")
+    ap.add_argument("--runs-dir", help="summarise every finished run below this folder (e.g. a multirun sweep)")
+    ap.add_argument("--out", help="output folder for metrics.json and tables/ (default: --results)")
+    args = ap.parse_args(argv)
+    results = Path(args.results)
+    if args.runs_dir:
+        root = Path(args.runs_dir)
+        dirs = {str(p.parent.relative_to(root)) or root.name: p.parent for p in sorted(root.rglob("meta.json"))}
+        if not dirs:
+            print(f"error: --runs-dir {root}: no finished run (meta.json) below it", file=sys.stderr)
+            return 2
+    else:
+        dirs = {r: results / "runs" / r for r in pipeline_runs()}
+    out = Path(args.out) if args.out else results
+    try:
+        metrics = metrics_for(dirs)
+    except MissingRun as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    write_outputs(metrics, out / "metrics.json", out / "tables")
+    for run, rec in metrics.items():
+        print(f"{run}: {rec['status']}, t_end = {rec['t_end']:.4g} s, u_peak = {rec['u_peak']:.4g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,77 @@
+"""Stage ``simulate``: one run = one experiment × one controller.
+
+    python -m pipeline.simulate experiment=s2_run1 controller=agat_exact
+    python -m pipeline.simulate experiment=s2_run1 controller.kp=2            # override a gain
+    python -m pipeline.simulate -m experiment=s2_run1 controller.kp=1,2,4     # Hydra multirun (a sweep)
+
+Writes into the Hydra output dir (``results/runs/<run_id>/`` for a single run): ``trajectory.parquet`` and, last,
+``meta.json`` (resolved config, status, solver statistics, initial-state corrections, provenance). Bad config values
+end the run with one line on stderr and exit status 2.
+"""
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+
+import hydra
+import pandas as pd
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from . import io
+from .config import ConfigError, config_hash, run_spec, to_plain
+from .families import FAMILIES
+from .integrate import simulate
+from .provenance import provenance
+
+
+def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
+    """Simulate one run from a resolved config and write its outputs into ``out_dir``. Returns meta."""
+    spec = run_spec(cfg_plain)
+    family = FAMILIES[spec.family]
+    (out_dir / "meta.json").unlink(missing_ok=True)  # meta.json marks a finished run: never leave a stale one
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        x0, corrections = family.initial_state(spec)
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    loop = family.build(spec)
+    result = simulate(loop, x0, spec.horizon, spec.output_dt, spec.solver, spec.controller.u_max,
+                      progress=progress, label=spec.run_id)
+    u = loop.control(result.t, result.x)
+    columns = family.observables(spec, result.t, result.x, u)
+    io.write_parquet(out_dir / "trajectory.parquet", pd.DataFrame(columns))
+    meta = {
+        "run_id": spec.run_id,
+        "family": spec.family,
+        "status": result.status,
+        "t_end": result.t_end,
+        "reason": result.reason,
+        "solver_stats": result.stats,
+        "initial_state_corrections": corrections,
+        "config": cfg_plain,
+        "config_hash": config_hash(cfg_plain),
+        "provenance": provenance(),
+    }
+    io.write_json(out_dir / "meta.json", meta)
+    return meta
+
+
+@hydra.main(config_path="../conf", config_name="config", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    plain = to_plain(cfg)
+    out_dir = Path(HydraConfig.get().runtime.output_dir)
+    try:
+        meta = run(plain, out_dir, progress=bool(plain.get("progress", True)))
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)
+    line = f"{meta['run_id']}: {meta['status']} at t = {meta['t_end']:.4g} s"
+    if meta["reason"]:
+        line += f" ({meta['reason']})"
+    print(line + f"  [{meta['solver_stats']['nfev']} rhs evaluations, {meta['solver_stats']['wall_s']} s]")
+
+
+if __name__ == "__main__":
+    main()
