@@ -1,0 +1,50 @@
+# The paper's experiments as DVC stages. `dvc repro` (or `make reproduce`) reruns only what changed.
+# The list of runs lives in conf/pipeline.yaml; each run is `python -m pipeline.simulate experiment=… controller=…`.
+vars:
+  - conf/pipeline.yaml
+
+stages:
+  simulate:
+    foreach: ${runs}
+    do:
+      cmd: python -m pipeline.simulate experiment=${item.experiment} controller=${item.controller} progress=false
+      deps:
+        - pipeline/simulate.py
+        - pipeline/integrate.py
+        - pipeline/config.py
+        - pipeline/families
+        - pipeline/geometry
+        - pipeline/control
+        - conf/config.yaml
+        - conf/experiment/${item.experiment}.yaml
+        - conf/controller/${item.controller}.yaml
+        - conf/solver
+      outs:
+        - results/runs/${key}
+
+  metrics:
+    cmd: python -m pipeline.metrics
+    deps:
+      - pipeline/metrics.py
+      - pipeline/analysis.py
+      - pipeline/tables.py
+      - conf/pipeline.yaml
+      - results/runs
+    metrics:
+      - results/metrics.json:
+          cache: false
+    outs:
+      - results/tables:
+          cache: false
+
+  figures:
+    cmd: python -m pipeline.figures
+    deps:
+      - pipeline/figures.py
+      - pipeline/plotting.py
+      - pipeline/families
+      - conf/pipeline.yaml
+      - results/runs
+    outs:
+      - figures:
+          cache: false

@@ -1,0 +1,109 @@
+"""Figure style and makers shared by the families: IEEE single-column size, mathtext (no LaTeX install needed),
+deterministic PDF/PNG output. Pure: functions return matplotlib Figures; only ``save`` writes files."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import io  # noqa: E402
+
+COLUMN_WIDTH_IN = 3.5  # IEEE single column
+REF_COLOR, SYS_COLOR, ALT_COLOR = "tab:blue", "tab:red", "tab:green"
+STYLE = {
+    "font.size": 8, "axes.labelsize": 8, "axes.titlesize": 8, "legend.fontsize": 7, "xtick.labelsize": 7,
+    "ytick.labelsize": 7, "lines.linewidth": 1.0, "axes.grid": True, "grid.alpha": 0.3, "grid.linewidth": 0.5,
+    "figure.dpi": 100, "savefig.dpi": 300, "savefig.bbox": "tight", "savefig.pad_inches": 0.02,
+    "text.usetex": False, "mathtext.fontset": "cm", "svg.hashsalt": "agat",
+}
+PNG_METADATA = {"Software": None}
+PDF_METADATA = {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}
+
+
+def figure(nrows: int = 1, height_in: float = 2.2, sharex: bool = True, **kw):
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(nrows, 1, figsize=(COLUMN_WIDTH_IN, height_in), sharex=sharex,
+                                 squeeze=False, **kw)
+    return fig, axes[:, 0]
+
+
+def save(fig, stem: Path | str) -> list[Path]:
+    """Write ``stem.pdf`` and ``stem.png`` (atomic, reproducible bytes) and close the figure."""
+    stem = Path(stem)
+    out = []
+    with plt.rc_context(STYLE):
+        for ext, meta in (("pdf", PDF_METADATA), ("png", PNG_METADATA)):
+            path = stem.with_suffix(f".{ext}")
+            io.atomic_write(path, lambda p, e=ext, m=meta: fig.savefig(p, format=e, metadata=m))
+            out.append(path)
+    plt.close(fig)
+    return out
+
+
+def mark_end(ax, t_end: float, status: str) -> None:
+    """A dashed vertical line where a run stopped early, labelled with its status."""
+    if status != "ok":
+        ax.axvline(t_end, color="k", linestyle="--", linewidth=0.7)
+        ax.annotate(status, (t_end, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -8),
+                    textcoords="offset points", fontsize=6)
+
+
+def coordinates_figure(t, ref, sys, status: str, t_end: float, labels=("x", "y", "z"), sys_label="system"):
+    """Paper figures fig1–fig6 / liss11–liss23: each coordinate of reference (blue) and system (red) against t."""
+    ref, sys = np.asarray(ref), np.asarray(sys)
+    fig, axes = figure(len(labels), height_in=1.0 + 0.9 * len(labels))
+    with plt.rc_context(STYLE):
+        for i, (ax, lab) in enumerate(zip(axes, labels)):
+            ax.plot(t, ref[:, i], color=REF_COLOR, label="reference")
+            ax.plot(t, sys[:, i], color=SYS_COLOR, label=sys_label)
+            ax.set_ylabel(f"${lab}$")
+            mark_end(ax, t_end, status)
+        axes[0].legend(loc="upper right", ncol=2, frameon=False)
+        axes[-1].set_xlabel(r"$t$ [s]")
+        fig.align_ylabels(axes)
+    return fig
+
+
+def error_effort_figure(series: dict, error_label: str = "tracking error [rad]"):
+    """Tracking error (log) and |u| (log) against t. ``series``: {label: (t, error, u_norm, status, t_end)}."""
+    fig, axes = figure(2, height_in=3.0)
+    colors = [SYS_COLOR, ALT_COLOR, "tab:purple", "tab:orange"]
+    with plt.rc_context(STYLE):
+        for (label, (t, err, un, status, t_end)), c in zip(series.items(), colors):
+            err = np.where(np.asarray(err) > 0, err, np.nan)
+            axes[0].semilogy(t, err, color=c, label=label)
+            axes[1].semilogy(t, np.where(np.asarray(un) > 0, un, np.nan), color=c, label=label)
+            for ax in axes:
+                mark_end(ax, t_end, status)
+        axes[0].set_ylabel(error_label)
+        axes[1].set_ylabel(r"$\|u\|$")
+        axes[1].set_xlabel(r"$t$ [s]")
+        axes[0].legend(loc="best", frameon=False)
+        fig.align_ylabels(axes)
+    return fig
+
+
+def sphere_figure(ref, sys, title: str = ""):
+    """3-D view: both paths on a drawn unit sphere (reference blue, system red; circles mark the starts)."""
+    with plt.rc_context(STYLE):
+        fig = plt.figure(figsize=(COLUMN_WIDTH_IN, COLUMN_WIDTH_IN))
+        ax = fig.add_subplot(projection="3d")
+        uu, vv = np.meshgrid(np.linspace(0, 2 * np.pi, 48), np.linspace(0, np.pi, 24))
+        ax.plot_wireframe(np.cos(uu) * np.sin(vv), np.sin(uu) * np.sin(vv), np.cos(vv), color="0.8",
+                          linewidth=0.3)
+        for path, c, lab in ((ref, REF_COLOR, "reference"), (sys, SYS_COLOR, "system")):
+            path = np.asarray(path)
+            ax.plot(path[:, 0], path[:, 1], path[:, 2], color=c, label=lab)
+            ax.scatter(*path[0], color=c, s=12)
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_xlabel("$x$")
+        ax.set_ylabel("$y$")
+        ax.set_zlabel("$z$")
+        if title:
+            ax.set_title(title)
+        ax.legend(loc="upper left", frameon=False)
+    return fig
