@@ -43,7 +43,8 @@ class SolverConfig:
     method: str = "DOP853"
     rtol: float = 1e-10
     atol: float = 1e-12
-    reproject_every: float = 0.5  # s: the state is projected back onto the manifold between chunks this long
+    reproject_every: float = 0.5  # s: chunk length for implicit methods (projection between chunks)
+    max_step: float = 0.05  # s: bounds the dense-output interpolation error on the output grid
 
 
 @dataclass
@@ -87,6 +88,7 @@ class SolverSpec:
     rtol: float
     atol: float
     reproject_every: float
+    max_step: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -178,6 +180,7 @@ def solver_spec(node: Mapping) -> SolverSpec:
         rtol=positive("solver.rtol", node.get("rtol")),
         atol=positive("solver.atol", node.get("atol")),
         reproject_every=positive("solver.reproject_every", node.get("reproject_every", 0.5)),
+        max_step=positive("solver.max_step", node.get("max_step", 0.05)),
     )
 
 

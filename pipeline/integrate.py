@@ -33,7 +33,8 @@ class ClosedLoop:
 @dataclass
 class SimResult:
     t: np.ndarray  # (K,) output grid up to t_end
-    x: np.ndarray  # (K, n) states on the grid
+    x: np.ndarray  # (K, n) states on the grid, projected onto the manifold
+    drift: np.ndarray  # (K,) distance of the solver's (dense-output) state from the manifold before projection
     status: str  # ok | breakdown | solver_failed
     t_end: float
     reason: str = ""
@@ -74,7 +75,8 @@ def simulate(
     step come from the step's dense output, then the state is projected back onto the manifold and the FSAL
     derivative refreshed (one extra rhs evaluation per step). Other methods (Radau, BDF, LSODA) run through
     ``solve_ivp`` in chunks of ``solver.reproject_every`` seconds with a projection between chunks. Either way the grid
-    values are the solver's before projection, so the reported drift is the integrator's.
+    states are returned projected onto the manifold and ``drift`` holds their distance before projection (integration
+    plus dense-output interpolation error); ``stats["step_drift_max"]`` is the largest distance at a step end.
 
     The run ends early with status ``breakdown`` when |u| reaches ``u_max`` (a terminal event located on the dense
     output; its time is t_end) or the state turns non-finite, and ``solver_failed`` when the solver gives up.
@@ -82,12 +84,13 @@ def simulate(
     grid = output_grid(horizon, output_dt)
     x = loop.project(np.asarray(x0, dtype=float))
     if control_norm(loop, 0.0, x) >= u_max:
-        return SimResult(grid[:1], x[None, :], "breakdown", 0.0, "|u(0)| ≥ controller.u_max", {"nfev": 1})
+        return SimResult(grid[:1], x[None, :], np.zeros(1), "breakdown", 0.0, "|u(0)| ≥ controller.u_max",
+                         {"nfev": 1})
     run = _stepped if solver.method in STEPPERS else _chunked
     ticker = _Progress(progress, label, horizon)
-    t, xs, status, reason, t_end, stats = run(loop, x, grid, solver, u_max, ticker)
+    t, xs, drift, status, reason, t_end, stats = run(loop, x, grid, solver, u_max, ticker)
     stats["wall_s"] = round(ticker.elapsed(), 3)
-    return SimResult(t, xs, status, t_end, reason, stats)
+    return SimResult(t, xs, drift, status, t_end, reason, stats)
 
 
 class _Progress:
@@ -112,8 +115,9 @@ def _breakdown_reason(u_max: float, t: float) -> str:
 
 def _stepped(loop, x, grid, solver, u_max, ticker):
     fun = loop.rhs
-    stepper = STEPPERS[solver.method](fun, grid[0], x, grid[-1], rtol=solver.rtol, atol=solver.atol)
-    ts, xs = [grid[:1]], [x[None, :]]
+    stepper = STEPPERS[solver.method](fun, grid[0], x, grid[-1], rtol=solver.rtol, atol=solver.atol,
+                                      max_step=solver.max_step)
+    ts, xs, drifts = [grid[:1]], [x[None, :]], [np.zeros(1)]
     k = 1  # next grid index to fill
     nfev_extra, steps, step_drift = 0, 0, 0.0
     margin_prev = u_max - control_norm(loop, grid[0], x)
@@ -136,8 +140,10 @@ def _stepped(loop, x, grid, solver, u_max, ticker):
             t_new = t_end
         k1 = int(np.searchsorted(grid, t_new, side="right"))
         if k1 > k:
+            raw = dense(grid[k:k1]).T
             ts.append(grid[k:k1])
-            xs.append(dense(grid[k:k1]).T)
+            xs.append(loop.project(raw))
+            drifts.append(loop.drift(raw))
             k = k1
         if status != "ok":
             break
@@ -152,7 +158,7 @@ def _stepped(loop, x, grid, solver, u_max, ticker):
         ticker(t_new)
     stats = {"nfev": int(stepper.nfev) + nfev_extra, "njev": int(stepper.njev), "nlu": int(stepper.nlu),
              "steps": steps, "projection": "every step", "step_drift_max": step_drift}
-    return np.concatenate(ts), np.concatenate(xs), status, reason, float(t_end), stats
+    return np.concatenate(ts), np.concatenate(xs), np.concatenate(drifts), status, reason, float(t_end), stats
 
 
 def _chunked(loop, x, grid, solver, u_max, ticker):
@@ -164,19 +170,20 @@ def _chunked(loop, x, grid, solver, u_max, ticker):
 
     cap.terminal = True
     cap.direction = -1
-    ts, xs = [grid[:1]], [x[None, :]]
+    ts, xs, drifts = [grid[:1]], [x[None, :]], [np.zeros(1)]
     stats = {"nfev": 0, "njev": 0, "nlu": 0, "chunks": 0, "projection": f"every {solver.reproject_every:g} s",
              "step_drift_max": 0.0}
     status, reason, t_end = "ok", "", float(grid[-1])
     for i0, i1 in zip(bounds[:-1], bounds[1:]):
         sol = solve_ivp(loop.rhs, (grid[i0], grid[i1]), x, method=solver.method, t_eval=grid[i0 + 1 : i1 + 1],
-                        rtol=solver.rtol, atol=solver.atol, events=cap)
+                        rtol=solver.rtol, atol=solver.atol, events=cap, max_step=solver.max_step)
         for key in ("nfev", "njev", "nlu"):
             stats[key] += int(getattr(sol, key))
         stats["chunks"] += 1
         if sol.y.shape[1]:
             ts.append(sol.t)
-            xs.append(sol.y.T)
+            xs.append(loop.project(sol.y.T))
+            drifts.append(loop.drift(sol.y.T))
         if sol.status == -1:
             status, reason = "solver_failed", str(sol.message)
             t_end = float(sol.t[-1]) if sol.t.size else float(grid[i0])
@@ -191,9 +198,9 @@ def _chunked(loop, x, grid, solver, u_max, ticker):
         stats["step_drift_max"] = max(stats["step_drift_max"], float(loop.drift(sol.y[:, -1])))
         x = loop.project(sol.y[:, -1])
         ticker(grid[i1])
-    t_all, x_all = np.concatenate(ts), np.concatenate(xs)
+    t_all, x_all, d_all = np.concatenate(ts), np.concatenate(xs), np.concatenate(drifts)
     keep = t_all <= t_end + 1e-12
-    return t_all[keep], x_all[keep], status, reason, t_end, stats
+    return t_all[keep], x_all[keep], d_all[keep], status, reason, t_end, stats
 
 
 def control_on_grid(loop: ClosedLoop, t: np.ndarray, x: np.ndarray) -> np.ndarray:

@@ -40,7 +40,7 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
     result = simulate(loop, x0, spec.horizon, spec.output_dt, spec.solver, spec.controller.u_max,
                       progress=progress, label=spec.run_id)
     u = loop.control(result.t, result.x)
-    columns = family.observables(spec, result.t, result.x, u)
+    columns = family.observables(spec, result.t, result.x, u, result.drift)
     io.write_parquet(out_dir / "trajectory.parquet", pd.DataFrame(columns))
     meta = {
         "run_id": spec.run_id,

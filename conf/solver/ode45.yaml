@@ -4,3 +4,4 @@ method: RK45
 rtol: 1.0e-3
 atol: 1.0e-6
 reproject_every: 0.5
+max_step: 0.05

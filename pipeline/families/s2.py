@@ -121,12 +121,14 @@ def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
     return sphere.great_circle_angle(q, qr)
 
 
-def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
-    """Columns of trajectory.parquet for an S² run (grid of K points; arrays ``(K,)``)."""
+def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drift: np.ndarray) -> dict:
+    """Columns of trajectory.parquet for an S² run (grid of K points; arrays ``(K,)``).
+
+    ``drift`` is the integrator's distance from TS² before projection (``SimResult.drift``).
+    """
     q, v, qr, vr = split(x)
     E = ERROR_MAP.E(q, qr)
     Edot = error_velocity(ERROR_MAP, q, v, qr, vr)
-    d_norm, d_tan = sphere.drift(q, v)
     cols = {"t": t}
     for name, arr in (("gamma", q), ("dgamma", v), ("gamma_ref", qr), ("dgamma_ref", vr), ("u", u), ("E", E),
                       ("Edot", Edot)):
@@ -135,9 +137,7 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray) -> d
         error=tracking_error(q, qr),
         u_norm=np.linalg.norm(u, axis=-1),
         lyapunov=closed_loop_lyapunov(gains(spec), NAVIGATION, E, Edot),
-        drift_norm=d_norm,
-        drift_tangent=d_tan,
-        drift=np.maximum(d_norm, d_tan),
+        drift=drift,
     )
     return cols
 

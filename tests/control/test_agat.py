@@ -1,0 +1,74 @@
+"""Theorem 1's law (thm11) on S², pointwise: the exact variant realises the designed error dynamics errdyn;
+the printed variant does not (ERRATA S2-4)."""
+import numpy as np
+import pytest
+
+from pipeline.control.agat import AgatGains, agat_control, error_acceleration, error_velocity
+from pipeline.control.error_maps import S2_ERROR_MAP as EM
+from pipeline.control.navigation import HEIGHT_Z
+from pipeline.geometry import sphere
+
+GAINS = AgatGains(kp=3.7, f_diss=-4.0)
+
+
+def random_states(n, seed):
+    rng = np.random.default_rng(seed)
+    q, qr = rng.normal(size=(2, n, 3))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    qr /= np.linalg.norm(qr, axis=-1, keepdims=True)
+    v = sphere.project_tangent(q, rng.normal(size=(n, 3)))
+    vr = sphere.project_tangent(qr, rng.normal(size=(n, 3)))
+    ar = sphere.constraint_acceleration(qr, vr) + sphere.project_tangent(qr, rng.normal(size=(n, 3)))
+    c = np.einsum("ni,ni->n", q, qr)
+    keep = np.abs(c) < 0.95
+    return q[keep], v[keep], qr[keep], vr[keep], ar[keep]
+
+
+def designed_residual(u, q, v, qr, vr, ar):
+    """P_TE(Ë) − P_TE(−K_p ∇ψ(E) + F_diss Ė) with Ë from the chain rule and the realised γ̈ = a_N + u."""
+    E = EM.E(q, qr)
+    a = sphere.constraint_acceleration(q, v) + u
+    Edd = error_acceleration(EM, q, v, a, qr, vr, ar)
+    Ed = error_velocity(EM, q, v, qr, vr)
+    target = -GAINS.kp * HEIGHT_Z.grad(E) + GAINS.f_diss * Ed
+    return sphere.project_tangent(E, Edd - target)
+
+
+def test_exact_law_realises_designed_error_dynamics_and_is_tangent():
+    """errdyn holds pointwise: |P_TE(Ë) − P_TE(−K_p∇ψ + F_diss Ė)| ≤ 1e-9 (scaled), and u ∈ T_γS² (thm11's P^⊥u = 0)."""
+    q, v, qr, vr, ar = random_states(400, 0)
+    u = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+    res = designed_residual(u, q, v, qr, vr, ar)
+    scale = 1 + np.linalg.norm(u, axis=-1)
+    assert np.max(np.linalg.norm(res, axis=-1) / scale) < 1e-9
+    assert np.max(np.abs(np.einsum("ni,ni->n", q, u)) / scale) < 1e-12
+
+
+def test_printed_law_does_not_realise_designed_error_dynamics():
+    """thm11 as printed (signs of the d2(d1E) and d/dt(d2E γ̇_r) terms, missing d1E a_N) leaves a residual O(1)."""
+    q, v, qr, vr, ar = random_states(400, 1)
+    u = agat_control("printed", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+    res = np.linalg.norm(designed_residual(u, q, v, qr, vr, ar), axis=-1)
+    assert np.median(res) > 1e-2
+
+
+def test_min_norm_solution_uses_only_the_reachable_direction():
+    """Remark 1: u is the minimum-norm solution, so it is parallel to P_γ γ_r (the only direction d1E sees on T_γS²)."""
+    q, v, qr, vr, ar = random_states(200, 2)
+    u = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+    w = sphere.project_tangent(q, qr)
+    cross = np.linalg.norm(np.cross(u, w), axis=-1)
+    assert np.max(cross / (np.linalg.norm(u, axis=-1) * np.linalg.norm(w, axis=-1) + 1e-300)) < 1e-9
+
+
+def test_singular_states_give_non_finite_control():
+    """At γ = γ_r (s = 0) the tensors contain 1/s: the law reports inf instead of a finite wrong number."""
+    q = np.array([0.0, 0.0, 1.0])
+    v = np.array([0.1, 0.0, 0.0])
+    u = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, q, np.zeros(3), np.zeros(3))
+    assert not np.all(np.isfinite(u))
+
+
+def test_unknown_variant_is_refused():
+    with pytest.raises(ValueError, match="controller.variant"):
+        agat_control("bogus", GAINS, sphere.SPHERE, EM, HEIGHT_Z, *[np.eye(3)[0]] * 5)

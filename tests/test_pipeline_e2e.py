@@ -1,0 +1,58 @@
+"""End to end: `dvc repro` in a fresh copy of the repository produces every declared output, and a second
+`dvc repro` has nothing to do. Horizons are shortened to 1 s in the copy so the test stays fast."""
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from .conftest import REPO
+
+
+def _tracked_files():
+    out = subprocess.run(["git", "ls-files", "-z"], cwd=REPO, capture_output=True, check=True).stdout
+    return [p for p in out.decode().split("\0") if p]
+
+
+@pytest.mark.slow
+def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
+    if shutil.which("git") is None:
+        pytest.skip("git not available")
+    copy = tmp_path / "repo"
+    for rel in _tracked_files():
+        src = REPO / rel
+        if not src.is_file() or rel.startswith(("figures/", "results/")) or rel == "dvc.lock":
+            continue
+        dst = copy / rel
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, dst)
+    for exp in (copy / "conf" / "experiment").glob("*.yaml"):
+        exp.write_text(re.sub(r"^horizon: .*$", "horizon: 1.0", exp.read_text(), flags=re.M))
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
+    env.pop("DVC_NO_ANALYTICS", None)
+    git = ["git", "-c", "user.email=ci@example.invalid", "-c", "user.name=ci"]
+    subprocess.run(git + ["init", "-q"], cwd=copy, check=True)
+    subprocess.run(git + ["add", "-A"], cwd=copy, check=True)
+    subprocess.run(git + ["commit", "-qm", "copy"], cwd=copy, check=True)
+    dvc = [str(Path(sys.executable).parent / "dvc")]
+    first = subprocess.run(dvc + ["repro"], cwd=copy, env=env, capture_output=True, text=True)
+    assert first.returncode == 0, first.stdout[-3000:] + first.stderr[-3000:]
+
+    runs = yaml.safe_load((copy / "conf" / "pipeline.yaml").read_text())["runs"]
+    for run_id in runs:
+        for f in ("trajectory.parquet", "meta.json"):
+            assert (copy / "results" / "runs" / run_id / f).is_file(), (run_id, f)
+        assert list((copy / "figures").glob(f"{run_id}_*.pdf")), run_id
+        assert list((copy / "figures").glob(f"{run_id}_*.png")), run_id
+    assert (copy / "results" / "metrics.json").is_file()
+    for ext in ("csv", "md", "tex"):
+        assert (copy / "results" / "tables" / f"metrics.{ext}").is_file()
+    assert not list(copy.rglob("*.tmp")), "a temporary file was left behind"
+
+    second = subprocess.run(dvc + ["repro"], cwd=copy, env=env, capture_output=True, text=True)
+    assert second.returncode == 0
+    assert "Running stage" not in second.stdout, second.stdout
