@@ -36,6 +36,8 @@ stages:
     outs:
       - results/tables:
           cache: false
+      - results/plots:
+          cache: false
 
   figures:
     cmd: python -m pipeline.figures
@@ -48,3 +50,22 @@ stages:
     outs:
       - figures:
           cache: false
+
+  report:
+    cmd: python -m pipeline.report
+    deps:
+      - pipeline/report.py
+      - results/metrics.json
+      - results/tables
+      - figures
+      - ERRATA.md
+    outs:
+      - results/REPORT.md:
+          cache: false
+
+plots:
+  - results/plots:
+      x: t
+      y: [error, u_norm]
+      x_label: t [s]
+      y_label: tracking error [rad] / |u|

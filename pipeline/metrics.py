@@ -9,6 +9,7 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import yaml
 
@@ -35,12 +36,22 @@ def load_run(run_dir: Path) -> tuple[dict, pd.DataFrame]:
     return io.read_json(meta_path), pd.read_parquet(traj_path)
 
 
-def metrics_for(run_dirs: dict[str, Path]) -> dict[str, dict]:
+PLOT_STEP = 0.01  # s: grid of the small CSV exports behind `dvc plots`
+
+
+def metrics_for(run_dirs: dict[str, Path], plots_dir: Path | None = None) -> dict[str, dict]:
+    """Metrics of each run; with ``plots_dir`` also write ``<run>.csv`` (t, error, u_norm every PLOT_STEP s)."""
     out = {}
     for run_id, d in run_dirs.items():
         meta, traj = load_run(d)
         cols = {c: traj[c].to_numpy() for c in traj.columns}
         out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
+        if plots_dir is not None:
+            t = cols["t"]
+            stride = max(1, int(round(PLOT_STEP / (t[1] - t[0])))) if t.size > 1 else 1
+            idx = np.unique(np.r_[np.arange(0, t.size, stride), t.size - 1])
+            rows = [[float(t[i]), float(cols["error"][i]), float(cols["u_norm"][i])] for i in idx]
+            io.write_text(plots_dir / f"{run_id}.csv", to_csv(["t", "error", "u_norm"], rows))
     return out
 
 
@@ -70,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
         dirs = {r: results / "runs" / r for r in pipeline_runs()}
     out = Path(args.out) if args.out else results
     try:
-        metrics = metrics_for(dirs)
+        metrics = metrics_for(dirs, plots_dir=None if args.runs_dir else out / "plots")
     except MissingRun as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
