@@ -20,6 +20,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from . import io
+from .cli import TaskStarted, run_hydra
 from .config import ConfigError, config_hash, run_spec, to_plain
 from .families import FAMILIES
 from .integrate import simulate
@@ -31,6 +32,8 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
     spec = run_spec(cfg_plain)
     family = FAMILIES[spec.family]
     (out_dir / "meta.json").unlink(missing_ok=True)  # meta.json marks a finished run: never leave a stale one
+    for stale in out_dir.glob(".*.tmp"):  # temporary files of an interrupted earlier run
+        stale.unlink()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         x0, corrections = family.initial_state(spec)
@@ -58,8 +61,17 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
     return meta
 
 
+def validate(cfg_plain: dict) -> None:
+    """Every check that can fail before simulating: the typed spec and the initial-state policy."""
+    spec = run_spec(cfg_plain)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        FAMILIES[spec.family].initial_state(spec)
+
+
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
+    TaskStarted.flag = True
     plain = to_plain(cfg)
     out_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
@@ -74,4 +86,4 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_hydra(main, validate=validate)

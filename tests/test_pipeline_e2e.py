@@ -1,5 +1,6 @@
 """End to end: `dvc repro` in a fresh copy of the repository produces every declared output, and a second
 `dvc repro` has nothing to do. Horizons are shortened to 1 s in the copy so the test stays fast."""
+import json
 import os
 import re
 import shutil
@@ -56,3 +57,27 @@ def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
     second = subprocess.run(dvc + ["repro"], cwd=copy, env=env, capture_output=True, text=True)
     assert second.returncode == 0
     assert "Running stage" not in second.stdout, second.stdout
+
+    # provenance: every meta.json carries the resolved config, its hash, git state, versions, platform, timing
+    metrics = json.loads((copy / "results" / "metrics.json").read_text())
+    for run_id in runs:
+        meta = json.loads((copy / "results" / "runs" / run_id / "meta.json").read_text())
+        assert meta["config"]["run_id"] == run_id and meta["config_hash"] == metrics[run_id]["config_hash"]
+        assert len(meta["provenance"]["git"]["commit"]) == 40 and meta["provenance"]["git"]["dirty"] is False
+        assert meta["provenance"]["packages"]["numpy"] and meta["provenance"]["platform"]
+        assert meta["solver_stats"]["nfev"] > 0 and "wall_s" in meta["solver_stats"]
+
+    # determinism: a forced rerun gives byte-identical metrics, tables, plot exports, report and figures
+    def snapshot():
+        files = [copy / "results" / "metrics.json", copy / "results" / "REPORT.md"]
+        for folder in ("results/tables", "results/plots", "figures"):
+            files += sorted((copy / folder).rglob("*"))
+        return {str(f.relative_to(copy)): f.read_bytes() for f in files if f.is_file()}
+
+    before = snapshot()
+    forced = subprocess.run(dvc + ["repro", "--force"], cwd=copy, env=env, capture_output=True, text=True)
+    assert forced.returncode == 0, forced.stderr[-3000:]
+    after = snapshot()
+    assert before.keys() == after.keys()
+    changed = [k for k in before if before[k] != after[k]]
+    assert not changed, f"not byte-identical after dvc repro --force: {changed}"
