@@ -5,3 +5,7 @@ runs:
   s2_run1-agat_printed: {experiment: s2_run1, controller: agat_printed}
   s2_run2-agat_exact: {experiment: s2_run2, controller: agat_exact}
   s2_run2-agat_printed: {experiment: s2_run2, controller: agat_printed}
+  so3_ic1-agat_lie: {experiment: so3_ic1, controller: agat_lie}
+  so3_ic1-bullo_murray: {experiment: so3_ic1, controller: bullo_murray}
+  so3_ic2-agat_lie: {experiment: so3_ic2, controller: agat_lie}
+  so3_ic2-bullo_murray: {experiment: so3_ic2, controller: bullo_murray}

@@ -11,8 +11,8 @@ A family module provides:
 """
 from __future__ import annotations
 
-from . import s2
+from . import s2, so3
 
-FAMILIES = {"s2": s2}
+FAMILIES = {"s2": s2, "so3": so3}
 
 LAWS = sorted({law for fam in FAMILIES.values() for law in fam.LAWS})

@@ -1,0 +1,22 @@
+# @package _global_
+# Paper, section "AGAT for an SMS on a Lie group", Remark 1, initial condition (i) (figures fig7-fig9).
+# R(0) as printed is orthogonal with det +1 (rows are unit vectors of 3-4-5 triangles). The paper states no horizon;
+# T = 20 s on a 1 ms output grid. The inertia reading is a config group (inertia=default | inertia=alt_0p2).
+defaults:
+  - /inertia: default
+experiment:
+  name: so3_ic1
+  manifold: so3
+  reference:              # the free ("dummy") rigid body
+    inertia: [[1.0, 0.0, 0.0], [0.0, 1.2, 0.0], [0.0, 0.0, 2.0]]
+    R0: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    momentum0: [-0.8, -0.3, -0.5]     # 𝕀_d Ω_d(0)
+  system:
+    R0: [[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]]
+    momentum0: [1.0, 2.2, 5.1]        # 𝕀 Ω(0)
+controller:
+  kp: 1.0                 # not given in the paper for SO(3); P carries the gain
+  f_diss: [-3.5, -3.5, -3.7]
+  p: [4.0, 4.5, 4.2]
+horizon: 20.0
+output_dt: 0.001
