@@ -19,6 +19,7 @@ stages:
         - conf/experiment/${item.experiment}.yaml
         - conf/controller/${item.controller}.yaml
         - conf/solver
+        - conf/inertia
       outs:
         - results/runs/${key}
 

@@ -53,6 +53,24 @@ def write_outputs(metrics: dict[str, dict], metrics_path: Path, tables_dir: Path
     io.write_text(tables_dir / "metrics.tex", to_latex(header, rows))
 
 
+SO3_EFFORT_KEYS = ("status", "error_t20", "t_settle", "u_peak", "u_l2sq", "u_l1")
+
+
+def write_so3_effort(metrics: dict[str, dict], tables_dir: Path) -> bool:
+    """The SO(3) comparison of the two laws (paper, Remark 1 and figures fig9/fig10: the control-effort claim as
+    numbers) → ``tables_dir/so3_effort.{csv,md,tex}``: one row per SO(3) run (run id ``so3_<ic>-<law>``), columns
+    final error (error at T = 20 s), t_settle, u_peak, u_l2sq, u_l1. Returns False (writes nothing) without SO(3) runs."""
+    runs = {r: rec for r, rec in metrics.items() if r.startswith("so3_") and "-" in r}
+    if not runs:
+        return False
+    header = ["experiment", "law", *SO3_EFFORT_KEYS]
+    rows = [[*r.split("-", 1), *(rec[k] for k in SO3_EFFORT_KEYS)] for r, rec in sorted(runs.items())]
+    io.write_text(tables_dir / "so3_effort.csv", to_csv(header, rows))
+    io.write_text(tables_dir / "so3_effort.md", to_markdown(header, rows))
+    io.write_text(tables_dir / "so3_effort.tex", to_latex(header, rows))
+    return True
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--results", default="results", help="results folder (default: results)")
@@ -75,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     write_outputs(metrics, out / "metrics.json", out / "tables")
+    write_so3_effort(metrics, out / "tables")
     for run, rec in metrics.items():
         print(f"{run}: {rec['status']}, t_end = {rec['t_end']:.4g} s, u_peak = {rec['u_peak']:.4g}")
     return 0
