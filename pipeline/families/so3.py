@@ -227,7 +227,7 @@ def entries_figure(series: dict, entries=((1, 1), (1, 2))):
                 ax.plot(traj["t"], traj[f"R_{i}{j}"], color=c, label=label, linestyle="-" if c == colors[0] else "--")
                 plotting.mark_end(ax, meta["t_end"], meta["status"])
             ax.set_ylabel(f"$R_{{{i}{j}}}$")
-        axes[0].legend(loc="upper right", frameon=False, ncol=1)
+        axes[0].legend(loc="best", frameon=False, ncol=1)
         axes[-1].set_xlabel(r"$t$ [s]")
         fig.align_ylabels(axes)
     return fig
