@@ -16,9 +16,10 @@ stages:
         - pipeline/geometry
         - pipeline/control
         - conf/config.yaml
-        - conf/experiment/${item.experiment}.yaml
+        - conf/experiment   # whole folder: experiments may include one another (defaults)
         - conf/controller/${item.controller}.yaml
         - conf/solver
+        - conf/inertia
       outs:
         - results/runs/${key}
 

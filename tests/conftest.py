@@ -1,20 +1,25 @@
-"""Shared fixtures: compose the project's real Hydra configs (the same ones the stages use)."""
+"""Shared fixtures: compose the project's real Hydra configs (the same ones the stages use) and simulate runs in
+memory (nothing written)."""
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
 
 from pipeline.config import run_spec, to_plain
 
 REPO = Path(__file__).resolve().parents[1]
-CONF = REPO / "conf"
+CONF = CONF_DIR = REPO / "conf"
 
 
 def compose_plain(overrides: list[str]) -> dict:
+    """The resolved config of ``python -m pipeline.simulate <overrides>`` as plain containers."""
+    GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=overrides)
+        cfg = compose(config_name="config", overrides=list(overrides))
     return to_plain(cfg)
 
 
@@ -25,3 +30,33 @@ def spec_for(*overrides: str):
 @pytest.fixture
 def compose_spec():
     return spec_for
+
+
+def simulate_in_memory(overrides: list[str]):
+    """(spec, loop, result, u, columns) of one run, nothing written."""
+    from .helpers import run_in_memory
+
+    spec = spec_for(*overrides)
+    res, u, cols, loop = run_in_memory(spec)
+    return spec, loop, res, u, cols
+
+
+_CACHE: dict = {}
+
+
+@pytest.fixture(scope="session")
+def so3_run():
+    """so3_run(experiment, controller) → cached in-memory run (spec, loop, result, u, columns)."""
+
+    def get(experiment: str, controller: str):
+        key = (experiment, controller)
+        if key not in _CACHE:
+            _CACHE[key] = simulate_in_memory([f"experiment={experiment}", f"controller={controller}"])
+        return _CACHE[key]
+
+    return get
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20240611)
