@@ -32,6 +32,16 @@ CASES = [
     (["horizon=inf"], "horizon = inf"),
     (["experiment.system.q0=[0,nan,1]"], "experiment.system.q0[1] = nan"),
     (["controller.kp=abc"], "controller.kp"),
+    # SO(3): an initial rotation with det −1 is refused even under project; a rounded one only under strict
+    (["experiment=so3_ic1", "controller=agat_lie", "experiment.system.R0=[[1,0,0],[0,1,0],[0,0,-1]]"],
+     "experiment.system.R0 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]: det = -1"),
+    (["experiment=so3_ic2", "controller=agat_lie", "initial_state_policy=strict"], "experiment.system.R0 = "),
+    (["experiment=so3_ic1", "controller=agat_lie", "inertia.matrix=[[4,1,1],[1,5,0.2],[1,2,6.3]]"],
+     "inertia.matrix = [[4, 1, 1], [1, 5, 0.2], [1, 2, 6.3]]: not symmetric"),
+    (["experiment=so3_ic1", "controller=agat_lie", "inertia.matrix=[[1,0,0],[0,-1,0],[0,0,1]]"],
+     "not positive definite"),
+    (["experiment=so3_ic1", "controller=agat_lie", "controller.p=[4,4.5]"], "controller.p = [4.0, 4.5]"),
+    (["experiment=s2_run1", "controller=agat_lie"], "controller = 'agat_lie'"),
     (["controller.nokey=1"], "nokey"),
 ]
 
