@@ -40,6 +40,10 @@ def verdict(run_id: str, rec: dict, u_max: float | None = None) -> str:
             f"{fmt(last)} at t = {last_t} s; peak |u| = {fmt(rec['u_peak'])}.")
 
 
+def _rounded(x, digits: int = 6):
+    return [_rounded(v, digits) for v in x] if isinstance(x, list) else round(x, digits)
+
+
 def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) -> str:
     metrics = io.read_json(results / "metrics.json")
     lines = [
@@ -72,7 +76,7 @@ def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) ->
                   f"`{metrics[run_id]['config_hash']}`.", ""]
         for c in meta.get("initial_state_corrections") or []:
             lines.append(f"- initial state corrected: `{c['key']}` {c['given']} → "
-                         f"{[round(x, 6) for x in c['used']]} (moved {fmt(c['distance'])})")
+                         f"{_rounded(c['used'])} (moved {fmt(c['distance'])})")
         lines += ["", "| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS),
                   "| " + " | ".join(fmt(metrics[run_id][k]) for k in COLUMNS) + " |", ""]
         for png in sorted(figures.glob(f"{run_id}_*.png")):
