@@ -154,3 +154,147 @@ def s2_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
         mixed_12 = (q2[..., :, None] * q1[..., None, :] - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
         d1d2E = np.stack([mixed_12, zeros33, -eye], axis=-3)
     return {"d1E": d1E, "d2E": d2E, "d1d1E": d1d1E, "d2d1E": d2d1E, "d2d2E": d2d2E, "d1d2E": d1d2E}
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# Lissajous curve L: eq. ``confige`` with the tensors ``onet``/``twot`` (corrected where misprinted).
+#
+# With n_a = |q_a|, E1 = −⟨q1, q2⟩/(n1 n2) and β = |q1 × q2|/(n1 n2) (= sqrt(1 − E1²), Lagrange's identity),
+#     E(q1, q2) = (E1, 2 β E1, (4E1² − 1) β)                                                       (eq. confige)
+# which is the printed (−c, −2βc, 4βc² − β), c = −E1. With θ = angle(q1, q2) ∈ [0, π]: E = (−cos θ, −sin 2θ, sin 3θ)
+# = ψ1(π − θ) ∈ L, E(q, q) = ψ1(π) = (−1, 0, 0) and E is symmetric: the printed map is compatible (Definition 2).
+# It covers only the half ψ1([0, π]) of L, and it is not differentiable where β = 0 (q1 ∥ q2, in particular on the
+# diagonal q1 = q2): the tensors below carry 1/β, 1/β³.
+#
+# Tensors, ∂_a = ∂/∂q_a (row vectors written as arrays of shape (..., 3)), ⊗ the outer product [j, k] = u_j w_k:
+#     ∂_1E1 = −q2/(n1 n2) − E1 q1/n1²                     (onet row 1; printed with E1 q1/(2 n1²), a misprint)
+#     ∂_aβ = −(E1/β) ∂_aE1                                (printed in the text before onet)
+#     ∂_aE2 = 2E1 ∂_aβ + 2β ∂_aE1,  ∂_aE3 = (4E1² − 1) ∂_aβ + 8βE1 ∂_aE1   (onet rows 2, 3, as printed)
+#     ∂_1∂_1E1 = q2⊗q1/(n1³n2) − E1 I/n1² + 2E1 q1⊗q1/n1⁴ − q1⊗∂_1E1/n1²      (twot row 1, corrected)
+#     ∂_2∂_1E1 = −I/(n1 n2) + q2⊗q2/(n1 n2³) − ∂_2E1⊗q1/n1²                  (twot d2d1E row 1, corrected)
+#     ∂_a∂_bβ = −∂_aE1⊗∂_bE1/β³ − (E1/β) ∂_a∂_bE1                            (not printed; from β² = 1 − E1²)
+#     ∂_a∂_bE2 = 2(∂_aE1⊗∂_bβ + ∂_aβ⊗∂_bE1) + 2E1 ∂_a∂_bβ + 2β ∂_a∂_bE1      (twot rows 2, as printed)
+#     ∂_a∂_bE3 = 8E1(∂_aE1⊗∂_bβ + ∂_aβ⊗∂_bE1) + α ∂_a∂_bβ + 8βE1 ∂_a∂_bE1 + 8β ∂_aE1⊗∂_bE1,  α = 4E1² − 1
+#                                                                            (twot rows 3; α is not defined in print)
+# See ERRATA_lissajous.md and tests/control/test_error_maps_lissajous.py.
+# --------------------------------------------------------------------------------------------------------------------
+
+def _outer(u: Array, w: Array) -> Array:
+    return u[..., :, None] * w[..., None, :]
+
+
+def _liss_scalars(q1: Array, q2: Array):
+    n1 = np.linalg.norm(q1, axis=-1)
+    n2 = np.linalg.norm(q2, axis=-1)
+    E1 = -np.einsum("...i,...i->...", q1, q2) / (n1 * n2)
+    beta = np.linalg.norm(np.cross(q1, q2), axis=-1) / (n1 * n2)
+    return n1, n2, E1, beta
+
+
+def liss_dE1(qa: Array, qb: Array) -> Array:
+    """∂E1/∂qa = −qb/(|qa||qb|) − E1 qa/|qa|² (``onet`` row 1, corrected), shape ``(..., 3)``."""
+    na, nb, E1, _ = _liss_scalars(qa, qb)
+    return -qb / (na * nb)[..., None] - (E1 / na**2)[..., None] * qa
+
+
+def _liss_rows(E1: Array, beta: Array, dE1: Array) -> Array:
+    """(1,1) tensor from ∂E1 (``onet``): rows ∂E1, 2E1∂β + 2β∂E1, (4E1² − 1)∂β + 8βE1∂E1; shape ``(..., 3, 3)``."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dbeta = (-E1 / beta)[..., None] * dE1
+    e, b = E1[..., None], beta[..., None]
+    return np.stack([dE1, 2 * e * dbeta + 2 * b * dE1, (4 * e**2 - 1) * dbeta + 8 * b * e * dE1], axis=-2)
+
+
+def _liss_second(E1: Array, beta: Array, dE1_a: Array, dE1_b: Array, ddE1_ab: Array) -> Array:
+    """(2,1) tensor component rows from ∂_aE1, ∂_bE1, ∂_a∂_bE1 (``twot``): shape ``(..., 3, 3, 3)``, [i, j, k] with
+    j the q_a index and k the q_b index."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dbeta_a = (-E1 / beta)[..., None] * dE1_a
+        dbeta_b = (-E1 / beta)[..., None] * dE1_b
+        ddbeta = -_outer(dE1_a, dE1_b) / (beta**3)[..., None, None] - (E1 / beta)[..., None, None] * ddE1_ab
+    e, b = E1[..., None, None], beta[..., None, None]
+    cross = _outer(dE1_a, dbeta_b) + _outer(dbeta_a, dE1_b)
+    alpha = 4 * e**2 - 1
+    row2 = 2 * cross + 2 * e * ddbeta + 2 * b * ddE1_ab
+    row3 = 8 * e * cross + alpha * ddbeta + 8 * b * e * ddE1_ab + 8 * b * _outer(dE1_a, dE1_b)
+    return np.stack([ddE1_ab, row2, row3], axis=-3)
+
+
+def _liss_E(q1: Array, q2: Array) -> Array:
+    """Eq. ``confige``: (E1, 2βE1, (4E1² − 1)β), shape ``(..., 3)``."""
+    _, _, E1, beta = _liss_scalars(q1, q2)
+    return np.stack([E1, 2 * beta * E1, (4 * E1**2 - 1) * beta], axis=-1)
+
+
+def _liss_d1E(q1: Array, q2: Array) -> Array:
+    """(1,1) tensor d1E = ∂E/∂q1 (``onet``, corrected row 1), shape ``(..., 3, 3)``."""
+    _, _, E1, beta = _liss_scalars(q1, q2)
+    return _liss_rows(E1, beta, liss_dE1(q1, q2))
+
+
+def _liss_d2E(q1: Array, q2: Array) -> Array:
+    """(1,1) tensor d2E = ∂E/∂q2 (``onet``), shape ``(..., 3, 3)``."""
+    _, _, E1, beta = _liss_scalars(q1, q2)
+    return _liss_rows(E1, beta, liss_dE1(q2, q1))
+
+
+def _liss_ddE1_same(qa: Array, qb: Array) -> Array:
+    """∂²E1/∂qa² = qb⊗qa/(na³nb) − E1 I/na² + 2E1 qa⊗qa/na⁴ − qa⊗∂_aE1/na² (``twot`` row 1, corrected)."""
+    na, nb, E1, _ = _liss_scalars(qa, qb)
+    eye = np.broadcast_to(np.eye(3), qa.shape[:-1] + (3, 3))
+    dE1 = liss_dE1(qa, qb)
+    return (_outer(qb, qa) / (na**3 * nb)[..., None, None] - (E1 / na**2)[..., None, None] * eye
+            + (2 * E1 / na**4)[..., None, None] * _outer(qa, qa) - _outer(qa, dE1) / (na**2)[..., None, None])
+
+
+def _liss_d2d1E1(q1: Array, q2: Array) -> Array:
+    """∂²E1/∂q2∂q1 [j, k] = −I/(n1n2) + q2⊗q2/(n1n2³) − ∂_2E1⊗q1/n1² (``twot`` d2d1E row 1, corrected)."""
+    n1, n2, _, _ = _liss_scalars(q1, q2)
+    eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
+    return (-eye / (n1 * n2)[..., None, None] + _outer(q2, q2) / (n1 * n2**3)[..., None, None]
+            - _outer(liss_dE1(q2, q1), q1) / (n1**2)[..., None, None])
+
+
+def _liss_d1d1E(q1: Array, q2: Array) -> Array:
+    """(2,1) tensor ∂²E/∂q1² (``twot``), shape ``(..., 3, 3, 3)``."""
+    _, _, E1, beta = _liss_scalars(q1, q2)
+    d = liss_dE1(q1, q2)
+    return _liss_second(E1, beta, d, d, _liss_ddE1_same(q1, q2))
+
+
+def _liss_d2d2E(q1: Array, q2: Array) -> Array:
+    """(2,1) tensor ∂²E/∂q2² (``twot``, "obtained similarly" by symmetry), shape ``(..., 3, 3, 3)``."""
+    return _liss_d1d1E(q2, q1)
+
+
+def _liss_d2d1E(q1: Array, q2: Array) -> Array:
+    """(2,1) tensor [i, j, k] = ∂²E_i/∂q2_j∂q1_k (``twot``), shape ``(..., 3, 3, 3)``."""
+    _, _, E1, beta = _liss_scalars(q1, q2)
+    return _liss_second(E1, beta, liss_dE1(q2, q1), liss_dE1(q1, q2), _liss_d2d1E1(q1, q2))
+
+
+LISSAJOUS_ERROR_MAP = ErrorMap(
+    name="lissajous", E=_liss_E, d1E=_liss_d1E, d2E=_liss_d2E, d1d1E=_liss_d1d1E, d2d1E=_liss_d2d1E,
+    d2d2E=_liss_d2d2E,
+)
+"""Eq. ``confige`` (as printed: it is compatible) with the corrected tensors ``onet``/``twot``."""
+
+
+def liss_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
+    """The rows of ``onet``/``twot`` that differ from the corrected ones, exactly as printed.
+
+    - ``d1E_row1``:   −E1 q1/(2|q1|²) − q2/(|q1||q2|)                                       shape ``(..., 3)``;
+    - ``d1d1E_row1``: q1⊗q2/(2|q1|³|q2|) − I E1/(2|q1|²) + E1 q1⊗q1/(2|q1|⁴) − ∂_1E1⊗q1/(2|q1|²)   ``(..., 3, 3)``;
+    - ``d2d1E_row1``: −I/(|q1||q2|) + q2⊗q2/(2|q2|³|q1|) − ∂_2E1⊗q1/(2|q1|²)                  ``(..., 3, 3)``
+      (``q1ᵀ ∂E1/∂q2`` read as the outer product with the q2 index first, our convention).
+    ∂_aE1 inside them is the true partial derivative (the most favourable reading of the print).
+    """
+    n1, n2, E1, _ = _liss_scalars(q1, q2)
+    eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
+    s = lambda x: x[..., None, None]  # noqa: E731
+    d1E_row1 = -(E1 / (2 * n1**2))[..., None] * q1 - q2 / (n1 * n2)[..., None]
+    d1d1E_row1 = (_outer(q1, q2) / s(2 * n1**3 * n2) - s(E1 / (2 * n1**2)) * eye
+                  + s(E1 / (2 * n1**4)) * _outer(q1, q1) - _outer(liss_dE1(q1, q2), q1) / s(2 * n1**2))
+    d2d1E_row1 = (-eye / s(n1 * n2) + _outer(q2, q2) / s(2 * n2**3 * n1)
+                  - _outer(liss_dE1(q2, q1), q1) / s(2 * n1**2))
+    return {"d1E_row1": d1E_row1, "d1d1E_row1": d1d1E_row1, "d2d1E_row1": d2d1E_row1}
