@@ -5,3 +5,7 @@ runs:
   s2_run1-agat_printed: {experiment: s2_run1, controller: agat_printed}
   s2_run2-agat_exact: {experiment: s2_run2, controller: agat_exact}
   s2_run2-agat_printed: {experiment: s2_run2, controller: agat_printed}
+  lissajous_run1-agat_exact: {experiment: lissajous_run1, controller: agat_exact}
+  lissajous_run1-agat_printed: {experiment: lissajous_run1, controller: agat_printed}
+  lissajous_run2-agat_exact: {experiment: lissajous_run2, controller: agat_exact}
+  lissajous_run2-agat_printed: {experiment: lissajous_run2, controller: agat_printed}

@@ -184,10 +184,14 @@ def _outer(u: Array, w: Array) -> Array:
 
 
 def _liss_scalars(q1: Array, q2: Array):
-    n1 = np.linalg.norm(q1, axis=-1)
-    n2 = np.linalg.norm(q2, axis=-1)
-    E1 = -np.einsum("...i,...i->...", q1, q2) / (n1 * n2)
-    beta = np.linalg.norm(np.cross(q1, q2), axis=-1) / (n1 * n2)
+    """(|q1|, |q2|, E1, β) with β from the cross product (accurate near q1 ∥ q2), each ``(...)``."""
+    x1, y1, z1 = q1[..., 0], q1[..., 1], q1[..., 2]
+    x2, y2, z2 = q2[..., 0], q2[..., 1], q2[..., 2]
+    n1 = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+    n2 = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
+    cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
+    E1 = -(x1 * x2 + y1 * y2 + z1 * z2) / (n1 * n2)
+    beta = np.sqrt(cx * cx + cy * cy + cz * cz) / (n1 * n2)
     return n1, n2, E1, beta
 
 

@@ -11,8 +11,8 @@ A family module provides:
 """
 from __future__ import annotations
 
-from . import s2
+from . import lissajous, s2
 
-FAMILIES = {"s2": s2}
+FAMILIES = {"s2": s2, "lissajous": lissajous}
 
 LAWS = sorted({law for fam in FAMILIES.values() for law in fam.LAWS})

@@ -37,9 +37,10 @@ def h(q: np.ndarray) -> np.ndarray:
 def Dh(q: np.ndarray) -> np.ndarray:
     """Jacobian Dh, rows (2x − 2yz, 2y − 2xz, 2z − 2xy) and (8xy − 2z, 4x² − 1, −2x); shape ``(..., 2, 3)``."""
     x, y, z = q[..., 0], q[..., 1], q[..., 2]
-    r1 = np.stack([2.0 * x - 2.0 * y * z, 2.0 * y - 2.0 * x * z, 2.0 * z - 2.0 * x * y], axis=-1)
-    r2 = np.stack([8.0 * x * y - 2.0 * z, 4.0 * x * x - 1.0, -2.0 * x], axis=-1)
-    return np.stack([r1, r2], axis=-2)
+    J = np.empty(q.shape[:-1] + (2, 3))
+    J[..., 0, 0], J[..., 0, 1], J[..., 0, 2] = 2.0 * x - 2.0 * y * z, 2.0 * y - 2.0 * x * z, 2.0 * z - 2.0 * x * y
+    J[..., 1, 0], J[..., 1, 1], J[..., 1, 2] = 8.0 * x * y - 2.0 * z, 4.0 * x * x - 1.0, -2.0 * x
+    return J
 
 
 def D2h(q: np.ndarray) -> np.ndarray:
@@ -48,13 +49,15 @@ def D2h(q: np.ndarray) -> np.ndarray:
     D²h1 = [[2, −2z, −2y], [−2z, 2, −2x], [−2y, −2x, 2]],  D²h2 = [[8y, 8x, −2], [8x, 0, 0], [−2, 0, 0]].
     """
     x, y, z = q[..., 0], q[..., 1], q[..., 2]
-    two = np.full_like(x, 2.0)
-    zero = np.zeros_like(x)
-    H1 = np.stack([np.stack([two, -2 * z, -2 * y], -1), np.stack([-2 * z, two, -2 * x], -1),
-                   np.stack([-2 * y, -2 * x, two], -1)], -2)
-    H2 = np.stack([np.stack([8 * y, 8 * x, -two], -1), np.stack([8 * x, zero, zero], -1),
-                   np.stack([-two, zero, zero], -1)], -2)
-    return np.stack([H1, H2], axis=-3)
+    H = np.zeros(q.shape[:-1] + (2, 3, 3))
+    H[..., 0, 0, 0] = H[..., 0, 1, 1] = H[..., 0, 2, 2] = 2.0
+    H[..., 0, 0, 1] = H[..., 0, 1, 0] = -2.0 * z
+    H[..., 0, 0, 2] = H[..., 0, 2, 0] = -2.0 * y
+    H[..., 0, 1, 2] = H[..., 0, 2, 1] = -2.0 * x
+    H[..., 1, 0, 0] = 8.0 * y
+    H[..., 1, 0, 1] = H[..., 1, 1, 0] = 8.0 * x
+    H[..., 1, 0, 2] = H[..., 1, 2, 0] = -2.0
+    return H
 
 
 LISSAJOUS = EmbeddedManifold(name="L", dim_ambient=3, codim=2, h=h, Dh=Dh, D2h=D2h)

@@ -1,0 +1,269 @@
+"""Lissajous experiments (paper section "AGAT on Lissajous curve", figures ``lissfig``, ``liss11``–``liss23``):
+a particle on L = h⁻¹(0) tracking an analytic reference curve on L.
+
+State layout, shape ``(..., 6)``: x = (γ, γ̇). The reference is analytic (no state):
+    run 1: γ_r(t) = ψ1(sin t) = (cos(sin t), sin(2 sin t), sin(3 sin t)),
+    run 2: γ_r(t) = ψ1(t)     = (cos t, sin 2t, sin 3t),
+with exact derivatives γ̇_r, γ̈_r (chain rule on ψ1).
+System (``geod1``, ``geod2``, ``geodL`` with a control): γ̈ = a_N(γ, γ̇) + u, a_N the Lagrange-multiplier term,
+u ∈ T_γL from Theorem 1 (``thm11``, ``pipeline.control.agat``) with ψ = x and E = eq. ``confige``.
+
+T_γL is one-dimensional, so the law's linear system P_E d1E P_γ u = b is 1×1 in the unit tangents t_γ, t_E:
+(t_Eᵀ d1E t_γ) u_t = t_Eᵀ b. Where the gain t_Eᵀ d1E t_γ vanishes (E depends on γ only through the angle θ between
+γ and γ_r; the gain is 0 where moving γ along L does not change θ) the required direction cannot be reached and |u|
+grows without bound: the ``controller.u_max`` cap then ends the run with status ``breakdown``. The column ``gain``
+(|P_E d1E t_γ|) and ``meta.json``'s reason record when and where.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from ..config import ConfigError, RunSpec, choice, vector
+from ..control.agat import AgatGains, agat_control, closed_loop_lyapunov, error_velocity
+from ..control.error_maps import LISSAJOUS_ERROR_MAP
+from ..control.navigation import LinearNavigation
+from ..geometry import lissajous as liss
+from ..integrate import ClosedLoop
+from .common import STRICT_TOL, apply_policy, vector_columns
+
+LAWS = ("agat",)
+MANIFOLD = liss.LISSAJOUS
+ERROR_MAP = LISSAJOUS_ERROR_MAP
+NAVIGATION = LinearNavigation((1.0, 0.0, 0.0))
+"""ψ(x, y, z) = x: minimum (−1, 0, 0), maximum (1, 0, 0) on L (section "Navigation function")."""
+
+REFERENCES = ("psi1_of_sin_t", "psi1_of_t")
+
+
+@dataclass(frozen=True)
+class LissajousExperiment:
+    name: str
+    reference: str  # one of REFERENCES
+    ref_q0: tuple[float, float, float]  # as printed; checked against the analytic reference at t = 0
+    ref_v0: tuple[float, float, float]
+    sys_q0: tuple[float, float, float]
+    sys_v0: tuple[float, float, float]
+
+
+def parse_experiment(node: Mapping) -> LissajousExperiment:
+    ref = node.get("reference") or {}
+    sys_ = node.get("system") or {}
+    return LissajousExperiment(
+        name=str(node.get("name")),
+        reference=choice("experiment.reference.kind", ref.get("kind"), REFERENCES),
+        ref_q0=vector("experiment.reference.q0", ref.get("q0"), 3),
+        ref_v0=vector("experiment.reference.v0", ref.get("v0"), 3),
+        sys_q0=vector("experiment.system.q0", sys_.get("q0"), 3),
+        sys_v0=vector("experiment.system.v0", sys_.get("v0"), 3),
+    )
+
+
+# ------------------------------------------------------------------------------------------------ reference --
+def reference(kind: str, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(γ_r, γ̇_r, γ̈_r) at time(s) t, each ``(..., 3)``, exact derivatives.
+
+    ``psi1_of_sin_t``: γ_r = ψ1(sin t), γ̇_r = ψ1'(sin t) cos t, γ̈_r = ψ1''(sin t) cos² t − ψ1'(sin t) sin t.
+    ``psi1_of_t``:     γ_r = ψ1(t),     γ̇_r = ψ1'(t),           γ̈_r = ψ1''(t).
+    """
+    t = np.asarray(t, dtype=float)
+    if kind == "psi1_of_sin_t":
+        s, c = np.sin(t)[..., None], np.cos(t)[..., None]
+        p = np.sin(t)
+        return liss.psi1(p), liss.dpsi1(p) * c, liss.ddpsi1(p) * c * c - liss.dpsi1(p) * s
+    if kind == "psi1_of_t":
+        return liss.psi1(t), liss.dpsi1(t), liss.ddpsi1(t)
+    raise ValueError(f"reference kind {kind!r}: expected one of {REFERENCES}")
+
+
+# ---------------------------------------------------------------------------------------------------- state --
+def split(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x ``(..., 6)`` → (γ, γ̇), each ``(..., 3)``."""
+    return x[..., 0:3], x[..., 3:6]
+
+
+def project(x: np.ndarray) -> np.ndarray:
+    """Nearest state of TL by Gauss-Newton (for the integrator's small drift), shape ``(..., 6)``."""
+    q, v = MANIFOLD.project_state(*split(np.asarray(x, dtype=float)))
+    return np.concatenate([q, v], axis=-1)
+
+
+def drift(x: np.ndarray) -> np.ndarray:
+    """max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|), shape ``(...)``."""
+    return np.maximum(*MANIFOLD.drift(*split(np.asarray(x))))
+
+
+def initial_state(spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
+    """x0 under ``initial_state_policy`` and the corrections made.
+
+    The system state is mapped to the nearest point of L (global search over ψ1, then Newton) and the tangential
+    part of its velocity there; ``project`` records and warns, ``strict`` refuses (ConfigError, one line). The printed
+    reference state must equal the analytic reference at t = 0 (a config check, independent of the policy).
+    """
+    e: LissajousExperiment = spec.experiment
+    qr, vr, _ = reference(e.reference, 0.0)
+    for key, given, actual in (("q0", e.ref_q0, qr), ("v0", e.ref_v0, vr)):
+        if np.linalg.norm(np.asarray(given) - actual) > STRICT_TOL:
+            raise ConfigError(f"experiment.reference.{key}", list(given),
+                              f"differs from the analytic reference {e.reference} at t = 0 ({np.round(actual, 9).tolist()})",
+                              "make the printed reference state agree with reference.kind")
+    q0 = np.asarray(e.sys_q0, dtype=float)
+    v0 = np.asarray(e.sys_v0, dtype=float)
+    q = liss.nearest_point(q0)
+    v = MANIFOLD.project_tangent(q, v0)
+    notes = [
+        apply_policy(spec.initial_state_policy, "experiment.system.q0", q0, q,
+                     f"is not on L (|h(q0)| = {np.max(np.abs(liss.h(q0))):.3g})"),
+        apply_policy(spec.initial_state_policy, "experiment.system.v0", v0, v,
+                     f"is not tangent to L at the projected q0 (|Dh v0| = {np.max(np.abs(liss.Dh(q) @ v0)):.3g})"),
+    ]
+    return np.concatenate([q, v]), [n for n in notes if n]
+
+
+# -------------------------------------------------------------------------------------------- closed loop --
+def gains(spec: RunSpec) -> AgatGains:
+    return AgatGains(kp=spec.controller.kp, f_diss=float(spec.controller.f_diss))
+
+
+def build(spec: RunSpec) -> ClosedLoop:
+    kind = spec.experiment.reference
+    g = gains(spec)
+    variant = spec.controller.variant
+
+    def control(t, x):
+        q, v = split(np.asarray(x))
+        qr, vr, ar = reference(kind, t)
+        return agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar)
+
+    def rhs(t, x):
+        q, v = split(x)
+        u = control(t, x)
+        return np.concatenate([v, MANIFOLD.constraint_acceleration(q, v) + u])
+
+    return ClosedLoop(rhs=rhs, control=control, project=project, drift=drift)
+
+
+# ------------------------------------------------------------------------------------------- observables --
+def unit_tangent(q: np.ndarray) -> np.ndarray:
+    """t_q = ∇h1 × ∇h2 / |∇h1 × ∇h2|, a unit basis of T_qL, shape ``(..., 3)``."""
+    J = liss.Dh(q)
+    c = np.cross(J[..., 0, :], J[..., 1, :])
+    return c / np.linalg.norm(c, axis=-1, keepdims=True)
+
+
+def law_gain(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
+    """|t_Eᵀ d1E(γ, γ_r) t_γ| = |P_E d1E t_γ|: the coefficient of the law's 1×1 system (0: singular). Shape ``(...)``."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        E = ERROR_MAP.E(q, qr)
+        d1E_t = (ERROR_MAP.d1E(q, qr) @ unit_tangent(q)[..., None])[..., 0]
+        return np.abs(np.einsum("...i,...i->...", unit_tangent(E), d1E_t))
+
+
+def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
+    """Shorter arc length along L between system and reference (DESIGN "Tracking error"), shape ``(...)``."""
+    return liss.arc_distance(q, qr)
+
+
+def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray) -> dict[str, np.ndarray]:
+    """Columns of trajectory.parquet for a Lissajous run (grid of K points; arrays ``(K,)``)."""
+    q, v = split(x)
+    qr, vr, ar = reference(spec.experiment.reference, t)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        E = ERROR_MAP.E(q, qr)
+        Edot = error_velocity(ERROR_MAP, q, v, qr, vr)
+    d_h, d_tan = MANIFOLD.drift(q, v)
+    cols = {"t": t}
+    for name, arr in (("gamma", q), ("dgamma", v), ("gamma_ref", qr), ("dgamma_ref", vr), ("ddgamma_ref", ar),
+                      ("u", u), ("E", E), ("Edot", Edot)):
+        cols.update(vector_columns(name, arr))
+    n = np.linalg.norm(q, axis=-1) * np.linalg.norm(qr, axis=-1)
+    cols.update(
+        error=tracking_error(q, qr),
+        u_norm=np.linalg.norm(u, axis=-1),
+        lyapunov=closed_loop_lyapunov(gains(spec), NAVIGATION, E, Edot),
+        drift_h=d_h,
+        drift_tangent=d_tan,
+        drift=np.maximum(d_h, d_tan),
+        gain=law_gain(q, qr),
+        theta=np.arctan2(np.linalg.norm(np.cross(q, qr), axis=-1) / n, np.einsum("...i,...i->...", q, qr) / n),
+        gamma_param=liss.parameter(q),
+    )
+    return cols
+
+
+# ------------------------------------------------------------------------------------------------ figures --
+def _curve_axes(title: str = ""):
+    from .. import plotting
+    import matplotlib.pyplot as plt
+
+    with plt.rc_context(plotting.STYLE):
+        fig = plt.figure(figsize=(plotting.COLUMN_WIDTH_IN, plotting.COLUMN_WIDTH_IN))
+        ax = fig.add_subplot(projection="3d")
+        c = liss.psi1(np.linspace(0.0, liss.TWO_PI, 1001))
+        ax.plot(c[:, 0], c[:, 1], c[:, 2], color="0.6", linewidth=0.6, label="$L$")
+        for p, lab in (((-1, 0, 0), "min $\\psi$"), ((1, 0, 0), "max $\\psi$")):
+            ax.scatter(*p, color="k", s=8)
+            ax.text(*p, lab, fontsize=6)
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_xlabel("$x$")
+        ax.set_ylabel("$y$")
+        ax.set_zlabel("$z$")
+        if title:
+            ax.set_title(title)
+    return fig, ax
+
+
+def curve_figure():
+    """Paper figure ``lissfig``: the space curve L = ψ1([0, 2π]) with the extrema of ψ = x."""
+    fig, _ = _curve_axes("The space curve $L$")
+    return fig
+
+
+def curve_paths_figure(ref, sys_, title: str = ""):
+    """3-D view: L with the reference (blue) and system (red) paths; dots mark the starts."""
+    from .. import plotting
+    import matplotlib.pyplot as plt
+
+    fig, ax = _curve_axes(title)
+    with plt.rc_context(plotting.STYLE):
+        for path, c, lab in ((ref, plotting.REF_COLOR, "reference"), (sys_, plotting.SYS_COLOR, "system")):
+            path = np.asarray(path)
+            ax.plot(path[:, 0], path[:, 1], path[:, 2], color=c, label=lab)
+            ax.scatter(*path[0], color=c, s=12)
+        ax.legend(loc="upper left", frameon=False)
+    return fig
+
+
+def figures(run_id: str, meta: dict, traj) -> dict:
+    """Per run: coordinates (paper liss11–liss13 / liss21–liss23), error (log) and |u|, a 3-D view of L."""
+    from .. import plotting
+
+    t = traj["t"].to_numpy()
+    ref = traj[["gamma_ref_x", "gamma_ref_y", "gamma_ref_z"]].to_numpy()
+    sys_ = traj[["gamma_x", "gamma_y", "gamma_z"]].to_numpy()
+    status, t_end = meta["status"], meta["t_end"]
+    return {
+        "coordinates": plotting.coordinates_figure(t, ref, sys_, status, t_end),
+        "lissajous3d": curve_paths_figure(ref, sys_, title=run_id),
+        "error_effort": plotting.error_effort_figure(
+            {run_id.split("-", 1)[1]: (t, traj["error"].to_numpy(), traj["u_norm"].to_numpy(), status, t_end)},
+            error_label="arc-length error",
+        ),
+    }
+
+
+def group_figures(runs: dict) -> dict:
+    """The curve L (``lissfig``) and, per experiment, error and |u| of every controller (``<experiment>_compare``)."""
+    from .. import plotting
+
+    by_exp: dict[str, dict] = {}
+    for run_id, (meta, traj) in runs.items():
+        exp, ctrl = run_id.split("-", 1)
+        by_exp.setdefault(exp, {})[ctrl] = (traj["t"].to_numpy(), traj["error"].to_numpy(),
+                                            traj["u_norm"].to_numpy(), meta["status"], meta["t_end"])
+    out = {"lissajous_curve": curve_figure()}
+    out.update({f"{exp}_compare": plotting.error_effort_figure(series, error_label="arc-length error")
+                for exp, series in by_exp.items()})
+    return out
