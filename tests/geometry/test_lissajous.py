@@ -140,3 +140,26 @@ def test_free_particle_stays_on_L_and_conserves_speed(t0, speed):
     assert np.max(np.abs(s - speed)) <= 1e-8 * speed
     # it really moved: more than one lap of L at this speed
     assert speed * 20.0 > liss.LENGTH
+
+
+def test_level_set_is_exactly_the_image_of_psi1_and_regular():
+    """L = h⁻¹(0) is the image of ψ1 (Gauss-Newton from 3000 random points of [−3, 3]³ lands only on points within
+    1e-12 of ψ1's image) and a regular level set (Dh has rank 2 on L: smallest singular value > 0.1)."""
+    rng = np.random.default_rng(0)
+    p = liss.LISSAJOUS.project_point(rng.uniform(-3, 3, size=(3000, 3)))
+    on = np.max(np.abs(liss.h(p)), axis=-1) < 1e-12
+    assert on.mean() > 0.99
+    assert np.max(np.linalg.norm(liss.nearest_point(p[on]) - p[on], axis=-1)) < 1e-12
+    sv = np.linalg.svd(liss.Dh(liss.psi1(np.linspace(0, 2 * np.pi, 20000))), compute_uv=False)
+    assert sv[:, 1].min() > 0.1
+
+
+def test_distinct_points_of_L_are_never_collinear_with_the_origin():
+    """E(q1, q2) depends only on the angle between q1 and q2, so E = (−1, 0, 0) ⇔ q1 = q2 needs distinct points of L
+    to have distinct directions: for parameter gaps ≥ 0.3 the cosine of the angle stays ≤ 0.99."""
+    t = np.linspace(0, 2 * np.pi, 3000, endpoint=False)
+    u = liss.psi1(t)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    gap = np.abs(t[:, None] - t[None, :])
+    gap = np.minimum(gap, 2 * np.pi - gap)
+    assert np.max(np.where(gap >= 0.3, u @ u.T, -1.0)) <= 0.99
