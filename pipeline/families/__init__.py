@@ -5,14 +5,14 @@ A family module provides:
   parse_experiment(node)        the ``experiment`` config node → the family's frozen experiment dataclass
   initial_state(spec)           (x0, corrections) under ``initial_state_policy``
   build(spec)                   → ``ClosedLoop``
-  observables(spec, t, x, u)    → columns of trajectory.parquet; always ``t``, ``error``, ``u_norm``, ``drift``,
+  observables(spec, t, x, u, drift) → columns of trajectory.parquet; always ``t``, ``error``, ``u_norm``, ``drift``,
                                   ``lyapunov`` plus the family's own
   FIGURES                       the figure makers (see ``pipeline.figures``)
 """
 from __future__ import annotations
 
-from . import s2, so3
+from . import lissajous, s2, so3
 
-FAMILIES = {"s2": s2, "so3": so3}
+FAMILIES = {"s2": s2, "lissajous": lissajous, "so3": so3}
 
 LAWS = sorted({law for fam in FAMILIES.values() for law in fam.LAWS})
