@@ -36,8 +36,8 @@ def verdict(run_id: str, rec: dict, u_max: float | None = None) -> str:
     if rec.get("t_settle") is not None:
         return (f"**{run_id}**: converges — tracking error below 1e-3 from t = {fmt(rec['t_settle'])} s on; "
                 f"peak |u| = {fmt(rec['u_peak'])}, ∫|u|² dt = {fmt(rec['u_l2sq'])}.")
-    return (f"**{run_id}**: runs to t = {fmt(rec['t_end'])} s without converging — tracking error "
-            f"{fmt(last)} at t = {last_t} s; peak |u| = {fmt(rec['u_peak'])}.")
+    return (f"**{run_id}**: runs to t = {fmt(rec['t_end'])} s but does not settle below 1e-3 — tracking error "
+            f"{fmt(rec['error_t1'])} at t = 1 s, {fmt(last)} at t = {last_t} s; peak |u| = {fmt(rec['u_peak'])}.")
 
 
 def _rounded(x, digits: int = 6):
