@@ -87,23 +87,63 @@ def error_effort_figure(series: dict, error_label: str = "tracking error [rad]")
     return fig
 
 
-def sphere_figure(ref, sys, title: str = ""):
-    """3-D view: both paths on a drawn unit sphere (reference blue, system red; circles mark the starts)."""
+def axes_3d(title: str = ""):
+    """A square 3-D axes with x, y, z labels (for paths on an embedded manifold)."""
     with plt.rc_context(STYLE):
         fig = plt.figure(figsize=(COLUMN_WIDTH_IN, COLUMN_WIDTH_IN))
         ax = fig.add_subplot(projection="3d")
-        uu, vv = np.meshgrid(np.linspace(0, 2 * np.pi, 48), np.linspace(0, np.pi, 24))
-        ax.plot_wireframe(np.cos(uu) * np.sin(vv), np.sin(uu) * np.sin(vv), np.cos(vv), color="0.8",
-                          linewidth=0.3)
-        for path, c, lab in ((ref, REF_COLOR, "reference"), (sys, SYS_COLOR, "system")):
-            path = np.asarray(path)
-            ax.plot(path[:, 0], path[:, 1], path[:, 2], color=c, label=lab)
-            ax.scatter(*path[0], color=c, s=12)
         ax.set_box_aspect((1, 1, 1))
         ax.set_xlabel("$x$")
         ax.set_ylabel("$y$")
         ax.set_zlabel("$z$")
         if title:
             ax.set_title(title)
+    return fig, ax
+
+
+def draw_paths_3d(ax, ref, sys) -> None:
+    """Reference (blue) and system (red) paths on a 3-D axes; dots mark the starts."""
+    with plt.rc_context(STYLE):
+        for path, c, lab in ((ref, REF_COLOR, "reference"), (sys, SYS_COLOR, "system")):
+            path = np.asarray(path)
+            ax.plot(path[:, 0], path[:, 1], path[:, 2], color=c, label=lab)
+            ax.scatter(*path[0], color=c, s=12)
         ax.legend(loc="upper left", frameon=False)
+
+
+def sphere_figure(ref, sys, title: str = ""):
+    """3-D view: both paths on a drawn unit sphere (reference blue, system red; circles mark the starts)."""
+    fig, ax = axes_3d(title)
+    with plt.rc_context(STYLE):
+        uu, vv = np.meshgrid(np.linspace(0, 2 * np.pi, 48), np.linspace(0, np.pi, 24))
+        ax.plot_wireframe(np.cos(uu) * np.sin(vv), np.sin(uu) * np.sin(vv), np.cos(vv), color="0.8",
+                          linewidth=0.3)
+    draw_paths_3d(ax, ref, sys)
     return fig
+
+
+def _series(meta: dict, traj) -> tuple:
+    return (traj["t"].to_numpy(), traj["error"].to_numpy(), traj["u_norm"].to_numpy(), meta["status"], meta["t_end"])
+
+
+def embedded_run_figures(run_id: str, meta: dict, traj, view_3d, name_3d: str, error_label: str) -> dict:
+    """The per-run figures of a curve or surface in R³: coordinates of reference and system against t (the paper's
+    coordinate figures), a 3-D view (``view_3d(ref, sys, title)``), and error (log) and |u| against t."""
+    t = traj["t"].to_numpy()
+    ref = traj[["gamma_ref_x", "gamma_ref_y", "gamma_ref_z"]].to_numpy()
+    sys = traj[["gamma_x", "gamma_y", "gamma_z"]].to_numpy()
+    return {
+        "coordinates": coordinates_figure(t, ref, sys, meta["status"], meta["t_end"]),
+        name_3d: view_3d(ref, sys, run_id),
+        "error_effort": error_effort_figure({run_id.split("-", 1)[1]: _series(meta, traj)}, error_label=error_label),
+    }
+
+
+def compare_by_experiment(runs: dict, error_label: str = "tracking error [rad]") -> dict:
+    """Per experiment: error and |u| of every controller in one figure, named ``<experiment>_compare``.
+    ``runs``: {run_id: (meta, traj)} with run ids ``<experiment>-<controller>``."""
+    by_exp: dict[str, dict] = {}
+    for run_id, (meta, traj) in runs.items():
+        exp, ctrl = run_id.split("-", 1)
+        by_exp.setdefault(exp, {})[ctrl] = _series(meta, traj)
+    return {f"{exp}_compare": error_effort_figure(series, error_label=error_label) for exp, series in by_exp.items()}

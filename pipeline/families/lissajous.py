@@ -199,20 +199,13 @@ def _curve_axes(title: str = ""):
     from .. import plotting
     import matplotlib.pyplot as plt
 
+    fig, ax = plotting.axes_3d(title)
     with plt.rc_context(plotting.STYLE):
-        fig = plt.figure(figsize=(plotting.COLUMN_WIDTH_IN, plotting.COLUMN_WIDTH_IN))
-        ax = fig.add_subplot(projection="3d")
         c = liss.psi1(np.linspace(0.0, liss.TWO_PI, 1001))
         ax.plot(c[:, 0], c[:, 1], c[:, 2], color="0.6", linewidth=0.6, label="$L$")
         for p, lab in (((-1, 0, 0), "min $\\psi$"), ((1, 0, 0), "max $\\psi$")):
             ax.scatter(*p, color="k", s=8)
             ax.text(*p, lab, fontsize=6)
-        ax.set_box_aspect((1, 1, 1))
-        ax.set_xlabel("$x$")
-        ax.set_ylabel("$y$")
-        ax.set_zlabel("$z$")
-        if title:
-            ax.set_title(title)
     return fig, ax
 
 
@@ -225,15 +218,9 @@ def curve_figure():
 def curve_paths_figure(ref, sys_, title: str = ""):
     """3-D view: L with the reference (blue) and system (red) paths; dots mark the starts."""
     from .. import plotting
-    import matplotlib.pyplot as plt
 
     fig, ax = _curve_axes(title)
-    with plt.rc_context(plotting.STYLE):
-        for path, c, lab in ((ref, plotting.REF_COLOR, "reference"), (sys_, plotting.SYS_COLOR, "system")):
-            path = np.asarray(path)
-            ax.plot(path[:, 0], path[:, 1], path[:, 2], color=c, label=lab)
-            ax.scatter(*path[0], color=c, s=12)
-        ax.legend(loc="upper left", frameon=False)
+    plotting.draw_paths_3d(ax, ref, sys_)
     return fig
 
 
@@ -241,30 +228,11 @@ def figures(run_id: str, meta: dict, traj) -> dict:
     """Per run: coordinates (paper liss11–liss13 / liss21–liss23), error (log) and |u|, a 3-D view of L."""
     from .. import plotting
 
-    t = traj["t"].to_numpy()
-    ref = traj[["gamma_ref_x", "gamma_ref_y", "gamma_ref_z"]].to_numpy()
-    sys_ = traj[["gamma_x", "gamma_y", "gamma_z"]].to_numpy()
-    status, t_end = meta["status"], meta["t_end"]
-    return {
-        "coordinates": plotting.coordinates_figure(t, ref, sys_, status, t_end),
-        "lissajous3d": curve_paths_figure(ref, sys_, title=run_id),
-        "error_effort": plotting.error_effort_figure(
-            {run_id.split("-", 1)[1]: (t, traj["error"].to_numpy(), traj["u_norm"].to_numpy(), status, t_end)},
-            error_label="arc-length error",
-        ),
-    }
+    return plotting.embedded_run_figures(run_id, meta, traj, curve_paths_figure, "lissajous3d", "arc-length error")
 
 
 def group_figures(runs: dict) -> dict:
     """The curve L (``lissfig``) and, per experiment, error and |u| of every controller (``<experiment>_compare``)."""
     from .. import plotting
 
-    by_exp: dict[str, dict] = {}
-    for run_id, (meta, traj) in runs.items():
-        exp, ctrl = run_id.split("-", 1)
-        by_exp.setdefault(exp, {})[ctrl] = (traj["t"].to_numpy(), traj["error"].to_numpy(),
-                                            traj["u_norm"].to_numpy(), meta["status"], meta["t_end"])
-    out = {"lissajous_curve": curve_figure()}
-    out.update({f"{exp}_compare": plotting.error_effort_figure(series, error_label="arc-length error")
-                for exp, series in by_exp.items()})
-    return out
+    return {"lissajous_curve": curve_figure(), **plotting.compare_by_experiment(runs, error_label="arc-length error")}

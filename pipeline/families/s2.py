@@ -146,26 +146,12 @@ def figures(run_id: str, meta: dict, traj) -> dict:
     """Per run: coordinates (paper fig1–fig3 / fig4–fig6), a 3-D view on the sphere, error and |u| against t."""
     from .. import plotting
 
-    t = traj["t"].to_numpy()
-    ref = traj[["gamma_ref_x", "gamma_ref_y", "gamma_ref_z"]].to_numpy()
-    sys_ = traj[["gamma_x", "gamma_y", "gamma_z"]].to_numpy()
-    status, t_end = meta["status"], meta["t_end"]
-    return {
-        "coordinates": plotting.coordinates_figure(t, ref, sys_, status, t_end),
-        "sphere3d": plotting.sphere_figure(ref, sys_, title=run_id),
-        "error_effort": plotting.error_effort_figure(
-            {run_id.split("-", 1)[1]: (t, traj["error"].to_numpy(), traj["u_norm"].to_numpy(), status, t_end)}
-        ),
-    }
+    return plotting.embedded_run_figures(run_id, meta, traj, plotting.sphere_figure, "sphere3d",
+                                         "tracking error [rad]")
 
 
 def group_figures(runs: dict) -> dict:
     """Per experiment: error and |u| of every controller in one figure (``<experiment>_compare``)."""
     from .. import plotting
 
-    by_exp: dict[str, dict] = {}
-    for run_id, (meta, traj) in runs.items():
-        exp, ctrl = run_id.split("-", 1)
-        by_exp.setdefault(exp, {})[ctrl] = (traj["t"].to_numpy(), traj["error"].to_numpy(),
-                                            traj["u_norm"].to_numpy(), meta["status"], meta["t_end"])
-    return {f"{exp}_compare": plotting.error_effort_figure(series) for exp, series in by_exp.items()}
+    return plotting.compare_by_experiment(runs)
