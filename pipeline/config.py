@@ -248,3 +248,79 @@ def run_spec(cfg: Any) -> RunSpec:
         initial_state_policy=choice("initial_state_policy", plain.get("initial_state_policy"), POLICIES),
         inertia=fam.parse_inertia(plain.get("inertia")) if hasattr(fam, "parse_inertia") else None,
     )
+
+
+# ------------------------------------------------------------------------------------------------ sweep (issue 6) --
+@dataclass(frozen=True)
+class SweepGridSpec:
+    laws: tuple[str, ...]
+    kp: tuple[float, ...]
+    f_diss: tuple[float, ...]
+    n: int
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A basin study (conf/sweep/*.yaml): n sampled initial states × laws, plus an optional (K_p, F_diss) grid."""
+
+    name: str
+    experiment: str  # the experiment whose reference, u_ref and gains are used
+    laws: tuple[str, ...]  # controller config names (conf/controller/<law>.yaml)
+    n: int
+    seed: int
+    velocity_std: float
+    horizon: float
+    tol: float
+    method: str
+    rtol: float
+    atol: float
+    max_steps: Optional[int]
+    chunk: int
+    grid: Optional[SweepGridSpec]
+
+
+def positive_int(key: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+        raise ConfigError(key, value, "must be a positive integer", f"set {key}=<integer ≥ 1>")
+    return int(value)
+
+
+def _names(key: str, value: Any) -> tuple[str, ...]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or not len(value):
+        raise ConfigError(key, value, "expected a non-empty list of controller names", f"set {key}=[agat_exact]")
+    return tuple(str(v) for v in value)
+
+
+def sweep_spec(node: Mapping) -> SweepSpec:
+    """The ``sweep`` config node → ``SweepSpec`` (raises ``ConfigError`` naming the key)."""
+    node = to_plain(node) or {}
+    grid = node.get("grid")
+    grid_spec = None
+    if grid:
+        grid_spec = SweepGridSpec(
+            laws=_names("sweep.grid.laws", grid.get("laws")),
+            kp=tuple(positive(f"sweep.grid.kp[{i}]", v) for i, v in enumerate(grid.get("kp") or [])),
+            f_diss=tuple(finite_number(f"sweep.grid.f_diss[{i}]", v) for i, v in enumerate(grid.get("f_diss") or [])),
+            n=positive_int("sweep.grid.n", grid.get("n")),
+        )
+        if not grid_spec.kp or not grid_spec.f_diss:
+            raise ConfigError("sweep.grid", grid, "needs non-empty kp and f_diss lists", "or set sweep.grid=null")
+        if max(grid_spec.f_diss) > 0:
+            raise ConfigError("sweep.grid.f_diss", list(grid_spec.f_diss), "not dissipative (needs every value ≤ 0)")
+    max_steps = node.get("max_steps")
+    return SweepSpec(
+        name=str(node.get("name")),
+        experiment=str(node.get("experiment")),
+        laws=_names("sweep.laws", node.get("laws")),
+        n=positive_int("sweep.n", node.get("n")),
+        seed=positive_int("sweep.seed", node.get("seed")),
+        velocity_std=positive("sweep.velocity_std", node.get("velocity_std")),
+        horizon=positive("sweep.horizon", node.get("horizon")),
+        tol=positive("sweep.tol", node.get("tol")),
+        method=choice("sweep.method", node.get("method", "dopri5"), ("dopri5", "rk4")),
+        rtol=positive("sweep.rtol", node.get("rtol")),
+        atol=positive("sweep.atol", node.get("atol")),
+        max_steps=None if max_steps is None else positive_int("sweep.max_steps", max_steps),
+        chunk=positive_int("sweep.chunk", node.get("chunk", 20000)),
+        grid=grid_spec,
+    )

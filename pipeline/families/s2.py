@@ -2,7 +2,8 @@
 "dummy" spherical pendulum driven by a constant force.
 
 State layout, shape ``(..., 12)``: x = (γ, γ̇, γ_r, γ̇_r).
-System     (eq. ``130``): γ̈ = −|γ̇|² γ + u,            u ∈ T_γS² from Theorem 1 (``thm11``).
+System     (eq. ``130``): γ̈ = −|γ̇|² γ + u,            u ∈ T_γS² from Theorem 1 (``thm11``, law ``agat``) or from
+           the Bullo–Murray PD+FF law of Remark 4 (law ``bullo_murray``, pipeline/control/bullo_murray_s2.py).
 Reference  (eq. ``130``): γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref, u_ref constant.
 """
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import Mapping
 import numpy as np
 
 from ..config import ConfigError, RunSpec, vector
+from ..control import bullo_murray_s2
 from ..control.agat import AgatGains, agat_control, closed_loop_lyapunov, error_velocity
 from ..control.error_maps import S2_ERROR_MAP
 from ..control.navigation import HEIGHT_Z
@@ -20,7 +22,7 @@ from ..geometry import sphere
 from ..integrate import ClosedLoop
 from .common import apply_policy, vector_columns
 
-LAWS = ("agat",)
+LAWS = ("agat", "bullo_murray")
 MANIFOLD = sphere.SPHERE
 ERROR_MAP = S2_ERROR_MAP
 NAVIGATION = HEIGHT_Z
@@ -96,24 +98,57 @@ def gains(spec: RunSpec) -> AgatGains:
     return AgatGains(kp=spec.controller.kp, f_diss=float(spec.controller.f_diss))
 
 
-def build(spec: RunSpec) -> ClosedLoop:
+def control_law(spec: RunSpec):
+    """u(x) for the spec's law, broadcasting over leading axes of x ``(..., 12)`` → ``(..., 3)``."""
     u_ref = np.asarray(spec.experiment.ref_u, dtype=float)
     g = gains(spec)
-    variant = spec.controller.variant
+    law, variant = spec.controller.law, spec.controller.variant
 
-    def control(t, x):
-        q, v, qr, vr = split(np.asarray(x))
-        ar = reference_acceleration(qr, vr, u_ref)
-        return agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar)
-
-    def rhs(t, x):
+    def u_of(x):
         q, v, qr, vr = split(x)
         ar = reference_acceleration(qr, vr, u_ref)
-        u = agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar)
-        a = sphere.constraint_acceleration(q, v) + u
-        return np.concatenate([v, a, vr, ar])
+        if law == "bullo_murray":
+            return bullo_murray_s2.control(g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar), ar
+        return agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar), ar
 
-    return ClosedLoop(rhs=rhs, control=control, project=project, drift=drift)
+    return u_of
+
+
+def vector_field(spec: RunSpec):
+    """(t, x) ↦ (ẋ, u) with x ``(..., 12)``: the one closed-loop vector field used by the single-run and batch paths."""
+    u_of = control_law(spec)
+
+    def field(t, x):
+        q, v, qr, vr = split(np.asarray(x))
+        u, ar = u_of(x)
+        a = sphere.constraint_acceleration(q, v) + u
+        return np.concatenate([v, a, vr, ar], axis=-1), u
+
+    return field
+
+
+def build(spec: RunSpec) -> ClosedLoop:
+    u_of = control_law(spec)
+    field = vector_field(spec)
+    return ClosedLoop(rhs=lambda t, x: field(t, x)[0], control=lambda t, x: u_of(np.asarray(x))[0],
+                      project=project, drift=drift)
+
+
+def batch_system(spec: RunSpec):
+    """The same closed loop for ``pipeline.batch``: states ``(N, 12)``, projection onto TS² × TS² after each step."""
+    from ..batch import BatchSystem
+
+    return BatchSystem(vector_field=vector_field(spec), project=project,
+                       error=lambda x: tracking_error(x[..., 0:3], x[..., 6:9]), dim=12)
+
+
+def lyapunov(spec: RunSpec, x: np.ndarray) -> np.ndarray:
+    """The law's Lyapunov function along states x ``(..., 12)``: E_cl (lem1) for agat, W (Remark 4) for bullo_murray."""
+    q, v, qr, vr = split(x)
+    if spec.controller.law == "bullo_murray":
+        return bullo_murray_s2.lyapunov(gains(spec), ERROR_MAP, NAVIGATION, q, v, qr, vr)
+    E = ERROR_MAP.E(q, qr)
+    return closed_loop_lyapunov(gains(spec), NAVIGATION, E, error_velocity(ERROR_MAP, q, v, qr, vr))
 
 
 def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
@@ -134,7 +169,7 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray) -> d
     cols.update(
         error=tracking_error(q, qr),
         u_norm=np.linalg.norm(u, axis=-1),
-        lyapunov=closed_loop_lyapunov(gains(spec), NAVIGATION, E, Edot),
+        lyapunov=lyapunov(spec, x),
         drift_norm=d_norm,
         drift_tangent=d_tan,
         drift=np.maximum(d_norm, d_tan),

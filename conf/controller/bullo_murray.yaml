@@ -1,0 +1,3 @@
+name: bullo_murray
+law: bullo_murray
+u_max: 1e6

@@ -1,0 +1,37 @@
+"""Samplers of initial states for basin studies (library; the seed comes from the config and is recorded by the stage).
+
+- positions uniform on S²: normalised standard Gaussians in R³ (rotation invariance of the Gaussian);
+- tangent velocities: isotropic Gaussian in T_qS² with standard deviation ``std`` per tangent coordinate, obtained by
+  projecting a standard Gaussian in R³ onto T_qS² (the projection of an isotropic Gaussian onto a plane is isotropic
+  in that plane, with the same per-coordinate std).
+
+Shapes: ``(n, 3)``. All samplers take a ``numpy.random.Generator`` so that one seed drives a whole study.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .geometry import sphere
+
+
+def uniform_sphere(rng: np.random.Generator, n: int) -> np.ndarray:
+    """n points uniform on S², shape ``(n, 3)`` (zero vectors, probability 0, are redrawn)."""
+    x = rng.standard_normal((n, 3))
+    r = np.linalg.norm(x, axis=1)
+    while np.any(r < 1e-12):  # pragma: no cover - probability 0
+        bad = r < 1e-12
+        x[bad] = rng.standard_normal((int(bad.sum()), 3))
+        r = np.linalg.norm(x, axis=1)
+    return x / r[:, None]
+
+
+def tangent_gaussian(rng: np.random.Generator, q: np.ndarray, std: float) -> np.ndarray:
+    """Isotropic Gaussian tangent vectors at the points q ``(n, 3)``, per-coordinate std ``std``, shape ``(n, 3)``."""
+    return sphere.project_tangent(q, std * rng.standard_normal(q.shape))
+
+
+def s2_initial_states(seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, np.ndarray]:
+    """(γ(0), γ̇(0)) for n system initial states, drawn from ``numpy.random.default_rng(seed)``."""
+    rng = np.random.default_rng(seed)
+    q = uniform_sphere(rng, n)
+    return q, tangent_gaussian(rng, q, velocity_std)

@@ -1,0 +1,135 @@
+"""Stage ``sweep``: a basin study — many sampled initial states × several laws (and a (K_p, F_diss) grid) — with the
+batched simulator.
+
+    python -m pipeline.sweep sweep=s2_basin sweep.n=10000
+    python -m pipeline.sweep sweep=s2_basin sweep.grid=null          # skip the gain grid
+
+Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
+(per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance, speed).
+Each law's closed loop comes from exactly the configs a single run uses (experiment + controller), composed with
+Hydra. Bad config values end the stage with one line on stderr and exit status 2.
+"""
+from __future__ import annotations
+
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import hydra
+import numpy as np
+import pandas as pd
+from hydra import compose
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+from tqdm import tqdm
+
+from . import io
+from .basin import summarise
+from .batch import BatchSettings, outcome_names, simulate_batch
+from .config import ConfigError, RunSpec, SweepSpec, config_hash, run_spec, sweep_spec, to_plain
+from .control.bullo_murray_s2 import velocity_error
+from .families import FAMILIES
+from .geometry import sphere
+from .provenance import provenance
+from .sampling import s2_initial_states
+
+
+def law_spec(sweep: SweepSpec, law: str, overrides: tuple[str, ...] = ()) -> RunSpec:
+    """The RunSpec of one law in the study: ``experiment=<sweep.experiment> controller=<law>`` + overrides."""
+    try:
+        cfg = compose("config", overrides=[f"experiment={sweep.experiment}", f"controller={law}",
+                                           f"horizon={sweep.horizon}", *overrides])
+    except hydra.errors.MissingConfigException as err:
+        raise ConfigError("sweep.laws" if law else "sweep.experiment", law, str(err).splitlines()[0]) from None
+    spec = run_spec(to_plain(cfg))
+    if spec.family != "s2":
+        raise ConfigError("sweep.experiment", sweep.experiment, f"is on {spec.family}; this study samples S² states")
+    return spec
+
+
+def initial_states(spec: RunSpec, sweep: SweepSpec, n: int, seed: int) -> tuple[np.ndarray, dict]:
+    """x0 ``(n, 12)``: sampled system states with the experiment's reference state; and descriptive columns."""
+    fam = FAMILIES[spec.family]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref0, _ = fam.initial_state(spec)
+    q, v = s2_initial_states(seed, n, sweep.velocity_std)
+    qr, vr = np.broadcast_to(ref0[6:9], q.shape), np.broadcast_to(ref0[9:12], q.shape)
+    x0 = np.concatenate([q, v, qr, vr], axis=1)
+    cols = {"sample": np.arange(n), "q0_x": q[:, 0], "q0_y": q[:, 1], "q0_z": q[:, 2], "v0_x": v[:, 0],
+            "v0_y": v[:, 1], "v0_z": v[:, 2], "initial_angle": sphere.great_circle_angle(q, qr),
+            "initial_rel_speed": np.linalg.norm(velocity_error(q, v, qr, vr), axis=1)}
+    return x0, cols
+
+
+def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show: bool) -> dict:
+    settings = BatchSettings(horizon=sweep.horizon, u_max=spec.controller.u_max, tol=sweep.tol, method=sweep.method,
+                             rtol=sweep.rtol, atol=sweep.atol, max_steps=sweep.max_steps, chunk=sweep.chunk)
+    system = FAMILIES[spec.family].batch_system(spec)
+    started = time.perf_counter()
+    with tqdm(total=x0.shape[0], desc=label, unit="state", disable=not show, file=sys.stderr) as bar:
+        res = simulate_batch(system, x0, settings, progress=bar.update)
+    wall = time.perf_counter() - started
+    rate = x0.shape[0] / wall if wall > 0 else float("inf")
+    print(f"{label}: {x0.shape[0]} initial states in {wall:.2f} s ({rate:.1f} states/s)", file=sys.stderr)
+    res["_wall_s"] = wall
+    return res
+
+
+def _frame(res: dict, cols: dict, law: str, kp: float, f_diss: float, part: str) -> pd.DataFrame:
+    out = {k: v for k, v in res.items() if not k.startswith("_")}
+    out["outcome"] = outcome_names(out["outcome"]).astype(str)
+    return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
+
+
+def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
+    sweep = sweep_spec(cfg_plain.get("sweep"))
+    frames, per_law, grid_rows = [], {}, []
+    for law in sweep.laws:
+        spec = law_spec(sweep, law)
+        x0, cols = initial_states(spec, sweep, sweep.n, sweep.seed)
+        res = run_batch(spec, sweep, x0, f"{sweep.name}/{law}", show)
+        frames.append(_frame(res, cols, law, spec.controller.kp, float(spec.controller.f_diss), "basin"))
+        per_law[law] = {**summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"]),
+                        "kp": spec.controller.kp, "f_diss": spec.controller.f_diss, "wall_s": res["_wall_s"],
+                        "states_per_s": sweep.n / res["_wall_s"]}
+    if sweep.grid is not None:
+        g = sweep.grid
+        for law in g.laws:
+            for kp in g.kp:
+                for fd in g.f_diss:
+                    spec = law_spec(sweep, law, (f"controller.kp={kp}", f"controller.f_diss={fd}"))
+                    x0, cols = initial_states(spec, sweep, g.n, sweep.seed + 1)
+                    res = run_batch(spec, sweep, x0, f"{sweep.name}/grid/{law}/kp={kp},f_diss={fd}", show)
+                    frames.append(_frame(res, cols, law, kp, fd, "grid"))
+                    s = summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"])
+                    grid_rows.append({"law": law, "kp": kp, "f_diss": fd, **s["fractions"]["converged"],
+                                      "n": g.n, "step_limited": s["step_limited"]})
+    table = pd.concat(frames, ignore_index=True)
+    (out_dir / "summary.json").unlink(missing_ok=True)  # summary.json marks a finished study
+    io.write_parquet(out_dir / "outcomes.parquet", table)
+    summary = {"name": sweep.name, "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
+               "laws": per_law, "grid": grid_rows, "config": cfg_plain, "config_hash": config_hash(cfg_plain),
+               "provenance": provenance()}
+    io.write_json(out_dir / "summary.json", summary)
+    return summary
+
+
+@hydra.main(config_path="../conf", config_name="study", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    plain = to_plain(cfg)
+    out_dir = Path(HydraConfig.get().runtime.output_dir)
+    try:
+        summary = run(plain, out_dir, show=bool(plain.get("progress", True)))
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        sys.exit(2)
+    for law, rec in summary["laws"].items():
+        parts = ", ".join(f"{k} {v['fraction']:.3f} [{v['wilson95'][0]:.3f}, {v['wilson95'][1]:.3f}]"
+                          for k, v in rec["fractions"].items())
+        print(f"{law}: {parts}")
+
+
+if __name__ == "__main__":
+    main()
