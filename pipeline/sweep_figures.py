@@ -1,0 +1,82 @@
+"""Stage ``sweep_figures``: results/sweeps/<name>/ → <out>/<name>_basin.{pdf,png} and <name>_grid_<law>.{pdf,png}.
+
+    python -m pipeline.sweep_figures --sweep results/sweeps/s2_basin --out results/sweeps/s2_basin/figures
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from . import io, plotting
+from .batch import OUTCOMES
+
+COLORS = {"converged": "tab:green", "breakdown": "tab:red", "not_converged": "tab:gray"}
+
+
+def basin_figure(table: pd.DataFrame):
+    """Outcome over the initial state: initial angle to the reference against initial relative speed, one panel per law."""
+    laws = list(dict.fromkeys(table["law"]))
+    fig, axes = plotting.figure(len(laws), height_in=1.0 + 1.3 * len(laws))
+    with plt.rc_context(plotting.STYLE):
+        for ax, law in zip(axes, laws):
+            sub = table[table["law"] == law]
+            for name in OUTCOMES:
+                pts = sub[sub["outcome"] == name]
+                ax.scatter(pts["initial_angle"], pts["initial_rel_speed"], s=2, color=COLORS[name],
+                           label=f"{name} ({len(pts)})", rasterized=True)
+            ax.set_ylabel(r"$|\dot\gamma - T\dot\gamma_r|(0)$")
+            ax.set_title(law)
+            ax.legend(loc="upper right", frameon=False, markerscale=3)
+        axes[-1].set_xlabel(r"initial angle to the reference [rad]")
+    return fig
+
+
+def grid_figure(rows: list[dict], law: str):
+    """Fraction converged over the (K_p, F_diss) grid as a heatmap, annotated with the fractions."""
+    rows = [r for r in rows if r["law"] == law]
+    kps = sorted({r["kp"] for r in rows})
+    fds = sorted({r["f_diss"] for r in rows})
+    frac = np.full((len(fds), len(kps)), np.nan)
+    for r in rows:
+        frac[fds.index(r["f_diss"]), kps.index(r["kp"])] = r["fraction"]
+    fig, (ax,) = plotting.figure(1, height_in=2.6)
+    with plt.rc_context(plotting.STYLE):
+        im = ax.imshow(frac, origin="lower", vmin=0, vmax=1, cmap="viridis", aspect="auto")
+        ax.set_xticks(range(len(kps)), [f"{k:g}" for k in kps])
+        ax.set_yticks(range(len(fds)), [f"{f:g}" for f in fds])
+        ax.set_xlabel(r"$K_p$")
+        ax.set_ylabel(r"$F_{diss}$")
+        ax.grid(False)
+        for (i, j), val in np.ndenumerate(frac):
+            ax.text(j, i, f"{val:.2f}", ha="center", va="center", fontsize=6, color="w" if val < 0.6 else "k")
+        ax.set_title(f"fraction converged, {law} (n = {rows[0]['n']} per cell)")
+        fig.colorbar(im, ax=ax)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sweep", required=True)
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    d, out = Path(args.sweep), Path(args.out)
+    if not (d / "summary.json").exists():
+        print(f"error: {d}: no finished study (summary.json missing); run python -m pipeline.sweep first",
+              file=sys.stderr)
+        return 2
+    summary = io.read_json(d / "summary.json")
+    table = pd.read_parquet(d / "outcomes.parquet")
+    written = plotting.save(basin_figure(table[table["part"] == "basin"]), out / f"{summary['name']}_basin")
+    for law in dict.fromkeys(r["law"] for r in summary["grid"]):
+        written += plotting.save(grid_figure(summary["grid"], law), out / f"{summary['name']}_grid_{law}")
+    print(f"wrote {len(written)} files to {out}/")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
