@@ -60,3 +60,8 @@ def so3_run():
 @pytest.fixture
 def rng():
     return np.random.default_rng(20240611)
+
+
+@pytest.fixture
+def make_spec():
+    return spec_for
