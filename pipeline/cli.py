@@ -31,6 +31,11 @@ def group_choice_errors(argv: list[str], conf_dir: Path = CONF_DIR) -> list[str]
     return errors
 
 
+NO_TASK_FLAGS = ("-m", "--multirun", "--cfg", "-c", "--info", "-i", "--help", "-h", "--hydra-help",
+                 "--shell-completion", "-sc", "-p", "--package", "-cp", "-cn", "-cd", "--experimental-rerun")
+"""Hydra flags after which the arguments are not all overrides, or no single job runs: validation is left to the job."""
+
+
 class TaskStarted:
     flag = False
 
@@ -44,7 +49,7 @@ def _fail(messages: list[str]) -> None:
 def prevalidate(argv: list[str], validate: Callable[[dict], None] | None, config_name: str = "config") -> None:
     """Compose the config as Hydra will and run ``validate`` on it *before* Hydra creates any output folder, so that
     bad input writes nothing. Skipped for multiruns (each job validates itself)."""
-    if validate is None or any(a in ("-m", "--multirun") for a in argv):
+    if validate is None or any(a in NO_TASK_FLAGS or a.startswith(("--config", "-c")) for a in argv):
         return
     from hydra import compose, initialize_config_dir
 

@@ -44,6 +44,34 @@ def _rounded(x, digits: int = 6):
     return [_rounded(v, digits) for v in x] if isinstance(x, list) else round(x, digits)
 
 
+OUTCOMES = ("converged", "breakdown", "not_converged")
+
+
+def _fraction(cell: dict) -> str:
+    lo, hi = cell["wilson95"]
+    return f"{fmt(cell['fraction'])} [{fmt(lo)}, {fmt(hi)}]"
+
+
+def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path) -> list[str]:
+    """Fractions of each outcome with 95 % Wilson intervals per law, from a sweep's summary.json."""
+    cfg = (summary.get("config") or {}).get("sweep", {})
+    lines = [f"### {name}", "",
+             f"{summary.get('n')} initial states per law (seed {summary.get('seed')}), horizon {fmt(cfg.get('horizon'))} s, "
+             f"reference and gains of `{cfg.get('experiment')}`. Regenerate: `dvc repro sweep_{name}` or "
+             f"`python -m pipeline.sweep sweep={name} sweep.n=<n>`. `not_converged` includes the rows stopped by "
+             f"`sweep.max_steps` (column step_limited).", ""]
+    header = ["law", *[f"{o} [95% CI]" for o in OUTCOMES], "step_limited", "median peak |u|"]
+    rows = []
+    for law, rec in (summary.get("laws") or {}).items():
+        rows.append([law, *[_fraction(rec["fractions"][o]) for o in OUTCOMES], rec.get("step_limited"),
+                     (rec.get("peak_u_quantiles") or {}).get("q50")])
+    lines += [to_markdown(header, rows), ""]
+    if figures_dir.exists():
+        rel = Path("sweeps") / name / "figures"
+        lines += [f"![{p.stem}]({rel / p.name})" for p in sorted(figures_dir.glob("*.png"))] + [""]
+    return lines
+
+
 def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) -> str:
     metrics = io.read_json(results / "metrics.json")
     lines = [
@@ -94,9 +122,9 @@ def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) ->
     sweeps = sorted((results / "sweeps").glob("*/summary.json")) if (results / "sweeps").exists() else []
     if sweeps:
         lines += ["## Basin studies", ""]
-        for s in sweeps:
-            summ = io.read_json(s)
-            lines += [f"### {s.parent.name}", "", "```json", io.dumps_json(summ.get("summary", summ)).strip(), "```", ""]
+        for path in sweeps:
+            lines += basin_section(path.parent.name, io.read_json(path), figures_dir=path.parent / "figures",
+                                   report_dir=results)
     if errata.exists():
         text = errata.read_text(encoding="utf-8").split("\n", 1)[1]
         lines += ["## Errata (from ERRATA.md)", "", text.strip(), ""]

@@ -36,3 +36,18 @@ def test_slurm_launcher_config_composes():
         cfg = compose("config", overrides=["hydra/launcher=slurm"], return_hydra_config=True)
     assert cfg.hydra.launcher._target_.endswith("SlurmLauncher")
     assert cfg.hydra.launcher.timeout_min == 60
+
+
+def test_submitit_local_launcher_runs_the_jobs(tmp_path):
+    """The submitit launcher (the engine behind hydra/launcher=slurm), in its local mode: two jobs run as separate
+    processes and each writes a finished run into its override folder."""
+    cmd = [sys.executable, "-m", "pipeline.simulate", "-m", "hydra/launcher=submitit_local", "experiment=s2_run1",
+           "controller=bullo_murray", "controller.kp=1,2", "horizon=0.2", "output_dt=0.01", "progress=false",
+           f"results_dir={tmp_path}"]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    sweep = tmp_path / "multirun" / "s2_run1-bullo_murray"
+    metas = sorted(sweep.rglob("meta.json"))
+    assert [m.parent.name for m in metas] == ["controller.kp=1,horizon=0.2,output_dt=0.01",
+                                              "controller.kp=2,horizon=0.2,output_dt=0.01"]
+    assert all(json.loads(m.read_text())["status"] == "ok" for m in metas)

@@ -31,7 +31,7 @@ def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
         dst = copy / rel
         dst.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, dst)
-    for exp in (copy / "conf" / "experiment").glob("*.yaml"):
+    for exp in [*(copy / "conf" / "experiment").glob("*.yaml"), *(copy / "conf" / "sweep").glob("*.yaml")]:
         exp.write_text(re.sub(r"^horizon: .*$", "horizon: 1.0", exp.read_text(), flags=re.M))
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
     env.pop("DVC_NO_ANALYTICS", None)
@@ -52,6 +52,11 @@ def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
     assert (copy / "results" / "metrics.json").is_file()
     for ext in ("csv", "md", "tex"):
         assert (copy / "results" / "tables" / f"metrics.{ext}").is_file()
+    for sweep in yaml.safe_load((copy / "dvc.yaml").read_text())["stages"]:
+        if sweep.startswith("sweep_") and not sweep.startswith("sweep_figures"):
+            folder = copy / "results" / "sweeps" / sweep.removeprefix("sweep_")
+            assert (folder / "outcomes.parquet").is_file() and (folder / "summary.json").is_file(), sweep
+            assert list((folder / "figures").glob("*.png")), sweep
     assert not list(copy.rglob("*.tmp")), "a temporary file was left behind"
 
     second = subprocess.run(dvc + ["repro"], cwd=copy, env=env, capture_output=True, text=True)
@@ -70,9 +75,11 @@ def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
     # determinism: a forced rerun gives byte-identical metrics, tables, plot exports, report and figures
     def snapshot():
         files = [copy / "results" / "metrics.json", copy / "results" / "REPORT.md"]
-        for folder in ("results/tables", "results/plots", "figures"):
+        for folder in ("results/tables", "results/plots", "figures", "results/sweeps"):
             files += sorted((copy / folder).rglob("*"))
-        return {str(f.relative_to(copy)): f.read_bytes() for f in files if f.is_file()}
+        # summary.json carries wall-clock rates (states per second): everything else must be byte-identical
+        return {str(f.relative_to(copy)): f.read_bytes() for f in files
+                if f.is_file() and f.name != "summary.json" and not f.name.endswith(".log")}
 
     before = snapshot()
     forced = subprocess.run(dvc + ["repro", "--force"], cwd=copy, env=env, capture_output=True, text=True)
