@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Callable
+from typing import Callable, TypeVar
+
+T = TypeVar("T")
 
 CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
 GROUPS = ("experiment", "controller", "solver", "inertia", "sweep")
@@ -66,6 +68,21 @@ def prevalidate(argv: list[str], validate: Callable[[dict], None] | None, config
         _fail([text])
     try:
         validate(to_plain(cfg))
+    except ConfigError as err:
+        _fail([str(err)])
+
+
+def stage_task(cfg, run: Callable[[dict, Path], T]) -> T:
+    """Body of a ``@hydra.main`` task: resolve the config, call ``run(plain_config, output_dir)``; a ``ConfigError``
+    becomes one line on stderr and exit status 2."""
+    from hydra.core.hydra_config import HydraConfig
+
+    from .config import ConfigError, to_plain
+
+    TaskStarted.flag = True
+    plain = to_plain(cfg)
+    try:
+        return run(plain, Path(HydraConfig.get().runtime.output_dir))
     except ConfigError as err:
         _fail([str(err)])
 

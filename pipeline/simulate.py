@@ -16,12 +16,11 @@ from pathlib import Path
 
 import hydra
 import pandas as pd
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from . import io
-from .cli import TaskStarted, run_hydra
-from .config import ConfigError, config_hash, run_spec, to_plain
+from .cli import run_hydra, stage_task
+from .config import config_hash, run_spec
 from .families import FAMILIES
 from .integrate import simulate
 from .provenance import provenance
@@ -71,14 +70,7 @@ def validate(cfg_plain: dict) -> None:
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    TaskStarted.flag = True
-    plain = to_plain(cfg)
-    out_dir = Path(HydraConfig.get().runtime.output_dir)
-    try:
-        meta = run(plain, out_dir, progress=bool(plain.get("progress", True)))
-    except ConfigError as err:
-        print(f"error: {err}", file=sys.stderr)
-        sys.exit(2)
+    meta = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, progress=bool(plain.get("progress", True))))
     line = f"{meta['run_id']}: {meta['status']} at t = {meta['t_end']:.4g} s"
     if meta["reason"]:
         line += f" ({meta['reason']})"

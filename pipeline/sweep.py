@@ -20,11 +20,11 @@ import hydra
 import numpy as np
 import pandas as pd
 from hydra import compose
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 from tqdm import tqdm
 
 from . import io
+from .cli import run_hydra, stage_task
 from .basin import summarise
 from .batch import BatchSettings, outcome_names, simulate_batch
 from .config import ConfigError, RunSpec, SweepSpec, config_hash, run_spec, sweep_spec, to_plain
@@ -118,18 +118,17 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
 
 @hydra.main(config_path="../conf", config_name="study", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    plain = to_plain(cfg)
-    out_dir = Path(HydraConfig.get().runtime.output_dir)
-    try:
-        summary = run(plain, out_dir, show=bool(plain.get("progress", True)))
-    except ConfigError as err:
-        print(f"error: {err}", file=sys.stderr)
-        sys.exit(2)
+    summary = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, show=bool(plain.get("progress", True))))
     for law, rec in summary["laws"].items():
         parts = ", ".join(f"{k} {v['fraction']:.3f} [{v['wilson95'][0]:.3f}, {v['wilson95'][1]:.3f}]"
                           for k, v in rec["fractions"].items())
         print(f"{law}: {parts}")
 
 
+def validate(cfg_plain: dict) -> None:
+    """The checks that can fail before any study runs (the typed sweep spec)."""
+    sweep_spec(cfg_plain.get("sweep"))
+
+
 if __name__ == "__main__":
-    main()
+    run_hydra(main, validate=validate, config_name="study")
