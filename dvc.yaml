@@ -54,7 +54,7 @@ stages:
 
   # Issue 6: the S² basin study at a modest N (conf/sweep/s2_basin.yaml; the full study is sweep.n=10000).
   sweep_s2_basin:
-    cmd: python -m pipeline.sweep sweep=s2_basin sweep.n=40 sweep.max_steps=2000 sweep.grid.n=8 "sweep.grid.kp=[1.0,10.0]" "sweep.grid.f_diss=[-1.0,-10.0]" progress=false
+    cmd: python -m pipeline.sweep sweep=s2_basin sweep.n=40 sweep.max_steps=20000 sweep.grid.n=8 "sweep.grid.kp=[1.0,10.0]" "sweep.grid.f_diss=[-1.0,-10.0]" progress=false
     deps:
       - pipeline/sweep.py
       - pipeline/batch.py

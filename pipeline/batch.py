@@ -22,8 +22,10 @@ K = ceil(horizon/dt)):
 - ``breakdown``: |u(t_k)| ≥ u_max or non-finite (the law is singular there), or the state turns non-finite during
   the step from t_k (then t_breakdown = t_{k+1}). The trajectory is frozen from then on (never stepped again), so a
   singular trajectory never reaches the arrays of the others — each step works on a compacted copy of the survivors.
-- ``converged``: no breakdown, and with t* the first step time at which the tracking error is < ``tol``, the error is
-  < ``tol`` at every step time from t* to the horizon T (inclusive). ("by T and stays", made precise.)
+- ``converged``: no breakdown, T reached, and the error settles: there is a step time t_settle from which the
+  tracking error is < ``tol`` at every step time up to the horizon T (inclusive) — "by T and stays", made precise,
+  and the same rule as the single-run metric ``t_settle`` (``analysis.settling_time``). An error that dips below
+  ``tol`` and comes back, then settles, counts as converged.
 - ``not_converged``: neither.
 
 Summaries kept per trajectory (arrays ``(N,)``): outcome code, t_end, t_breakdown (NaN if none), final_error,
@@ -38,6 +40,8 @@ from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np
+
+from .analysis import settling_time
 
 OUTCOMES = ("converged", "breakdown", "not_converged")
 CONVERGED, BREAKDOWN, NOT_CONVERGED = range(3)
@@ -146,7 +150,6 @@ class _Tracker:
     def __init__(self, n: int, out: dict, tol: float):
         self.out, self.tol = out, tol
         self.below_since = np.full(n, np.nan)  # start of the current stretch below tol (for t_settle)
-        self.exited = np.zeros(n, dtype=bool)  # error ≥ tol at some step time after t*
 
     def record(self, idx, t, err, un, steps=None):
         out = self.out
@@ -154,7 +157,6 @@ class _Tracker:
         fb = out["t_first_below"][idx]
         newly = below & np.isnan(fb)
         out["t_first_below"][idx[newly]] = np.broadcast_to(t, idx.shape)[newly]
-        self.exited[idx[~below & ~np.isnan(out["t_first_below"][idx])]] = True
         bs = self.below_since[idx]
         start = below & np.isnan(bs)
         self.below_since[idx[start]] = np.broadcast_to(t, idx.shape)[start]
@@ -173,7 +175,7 @@ class _Tracker:
     def finish(self):
         out = self.out
         alive = out["outcome"] != BREAKDOWN
-        conv = alive & ~np.isnan(out["t_first_below"]) & ~self.exited
+        conv = alive & ~np.isnan(self.below_since) & ~out["step_limited"].astype(bool)
         out["outcome"][conv] = CONVERGED
         out["t_settle"][alive] = self.below_since[alive]
 
@@ -260,8 +262,7 @@ def _run_chunk_dopri5(system, x0, s: BatchSettings, out) -> None:
         if s.max_steps is not None:
             lim = ~stop & (steps >= s.max_steps)
             out["step_limited"][idx[lim]] = True
-            out["t_end"][idx[lim]] = t[lim]
-            tr.exited[idx[lim]] = True  # "stays until T" is not established
+            out["t_end"][idx[lim]] = t[lim]  # "stays until T" is not established: not converged (finish)
             stop |= lim
         tiny = ~acc & (h_new < s.h_min)
         tr.breakdown(idx[tiny], t[tiny])
@@ -276,15 +277,8 @@ def _run_chunk_fixed(system: BatchSystem, x0: np.ndarray, s: BatchSettings, out:
     K = n_steps(s)
     h = s.horizon / K
     step = system.step or rk4_projected_step
-    n = x0.shape[0]
-    with np.errstate(invalid="ignore"):
-        x = system.project(x0)
-    idx = np.flatnonzero(np.isfinite(x).all(axis=1))  # a non-finite initial state is a breakdown at t = 0
-    bad0 = np.setdiff1d(np.arange(n), idx)
-    out["outcome"][bad0], out["t_breakdown"][bad0], out["t_end"][bad0], out["peak_u"][bad0] = BREAKDOWN, 0.0, 0.0, np.inf
-    x = x[idx]
-    below_since = np.full(n, np.nan)  # start of the current stretch below tol (for t_settle)
-    exited = np.zeros(n, dtype=bool)  # error ≥ tol at some step time after t*
+    x, idx = _initial(system, x0, out)
+    tr = _Tracker(x0.shape[0], out, s.tol)
     for k in range(K + 1):
         if idx.size == 0:
             break
@@ -294,20 +288,7 @@ def _run_chunk_fixed(system: BatchSystem, x0: np.ndarray, s: BatchSettings, out:
         else:  # at the horizon: only u and the error are needed
             u = system.vector_field(t, x)[1]
         un = _norm_or_inf(u)
-        err = system.error(x)
-        # error bookkeeping at t_k
-        below = err < s.tol
-        fb = out["t_first_below"][idx]
-        newly = below & np.isnan(fb)
-        out["t_first_below"][idx[newly]] = t
-        exited[idx[~below & ~np.isnan(out["t_first_below"][idx])]] = True
-        bs = below_since[idx]
-        below_since[idx[below & np.isnan(bs)]] = t
-        below_since[idx[~below]] = np.nan
-        out["min_error"][idx] = np.minimum(out["min_error"][idx], np.where(np.isnan(err), np.inf, err))
-        out["final_error"][idx] = err
-        out["peak_u"][idx] = np.maximum(out["peak_u"][idx], un)
-        out["steps"][idx] = k
+        tr.record(idx, t, system.error(x), un, k)
         broke = ~(un < s.u_max)
         if k < K:
             broke |= ~np.isfinite(x_next).all(axis=1)
@@ -315,28 +296,20 @@ def _run_chunk_fixed(system: BatchSystem, x0: np.ndarray, s: BatchSettings, out:
         else:
             t_b = np.full(idx.size, t)
         if broke.any():
-            bi = idx[broke]
-            out["outcome"][bi] = BREAKDOWN
-            out["t_breakdown"][bi] = t_b[broke]
-            out["t_end"][bi] = t_b[broke]
+            tr.breakdown(idx[broke], t_b[broke])
         keep = ~broke
         idx = idx[keep]
         if k < K:
             x = x_next[keep]
-    alive = out["outcome"] != BREAKDOWN
-    conv = alive & ~np.isnan(out["t_first_below"]) & ~exited
-    out["outcome"][conv] = CONVERGED
-    out["t_settle"][alive] = below_since[alive]
+    tr.finish()
 
 
 def classify_trajectory(t: np.ndarray, error: np.ndarray, status: str, tol: float = 1e-3) -> str:
-    """The outcome class of one sampled trajectory by the same rule as ``simulate_batch`` (for the single-run path)."""
+    """The outcome class of one sampled trajectory by the same rule as ``simulate_batch`` (for the single-run path):
+    converged iff the run reached T and the error settles below ``tol`` (``analysis.settling_time`` exists)."""
     if status != "ok":
         return "breakdown"
-    below = np.flatnonzero(error < tol)
-    if below.size == 0:
-        return "not_converged"
-    return "converged" if np.all(error[below[0]:] < tol) else "not_converged"
+    return "converged" if settling_time(t, error, status, tol) is not None else "not_converged"
 
 
 def outcome_names(codes: np.ndarray) -> np.ndarray:

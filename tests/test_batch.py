@@ -92,10 +92,13 @@ def test_rk4_fixed_step_converges_at_fourth_order(make_spec):
     assert 3.5 <= slope <= 4.5, slope
 
 
-def test_converged_requires_staying_below_tolerance():
-    """classify_trajectory: 'converged' only if the error stays < tol from its first dip to the end."""
+def test_converged_requires_settling_below_tolerance():
+    """classify_trajectory: 'converged' iff the error settles — stays < tol from some time on up to the end (the
+    single-run t_settle rule); a dip that comes back above tol and then settles still converges."""
     t = np.linspace(0, 1, 5)
     assert classify_trajectory(t, np.array([1, 1e-4, 1e-4, 1e-4, 1e-4]), "ok") == "converged"
-    assert classify_trajectory(t, np.array([1, 1e-4, 1e-2, 1e-4, 1e-4]), "ok") == "not_converged"
+    assert classify_trajectory(t, np.array([1, 1e-4, 1e-2, 1e-4, 1e-4]), "ok") == "converged"
+    assert classify_trajectory(t, np.array([1, 1e-4, 1e-4, 1e-4, 1e-2]), "ok") == "not_converged"
+    assert classify_trajectory(t, np.array([1, 1, 1, 1, 1]), "ok") == "not_converged"
     assert classify_trajectory(t, np.array([1, 1e-4, 1e-4, 1e-4, 1e-4]), "breakdown") == "breakdown"
     assert CONVERGED == 0
