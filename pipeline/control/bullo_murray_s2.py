@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry.so3 import hat
 from .agat import AgatGains
 from .error_maps import ErrorMap
 from .navigation import LinearNavigation
@@ -33,15 +34,6 @@ from .navigation import LinearNavigation
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("...i,...i->...", a, b)
-
-
-def _hat(k: np.ndarray) -> np.ndarray:
-    """[k]_× with [k]_× w = k × w, shape ``(..., 3, 3)``."""
-    z = np.zeros_like(k[..., 0])
-    return np.stack(
-        [np.stack([z, -k[..., 2], k[..., 1]], -1),
-         np.stack([k[..., 2], z, -k[..., 0]], -1),
-         np.stack([-k[..., 1], k[..., 0], z], -1)], -2)
 
 
 def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -53,7 +45,7 @@ def transport(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
     k = np.cross(qr, q)
     c = _dot(qr, q)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return c[..., None, None] * np.eye(3) + _hat(k) + _outer(k, k) / (1.0 + c)[..., None, None]
+        return c[..., None, None] * np.eye(3) + hat(k) + _outer(k, k) / (1.0 + c)[..., None, None]
 
 
 def transport_rate(q: np.ndarray, v: np.ndarray, qr: np.ndarray, vr: np.ndarray) -> np.ndarray:
@@ -64,7 +56,7 @@ def transport_rate(q: np.ndarray, v: np.ndarray, qr: np.ndarray, vr: np.ndarray)
     cd = _dot(vr, q) + _dot(qr, v)
     with np.errstate(divide="ignore", invalid="ignore"):
         opc = (1.0 + c)[..., None, None]
-        return (cd[..., None, None] * np.eye(3) + _hat(kd) + (_outer(kd, k) + _outer(k, kd)) / opc
+        return (cd[..., None, None] * np.eye(3) + hat(kd) + (_outer(kd, k) + _outer(k, kd)) / opc
                 - cd[..., None, None] * _outer(k, k) / opc**2)
 
 
