@@ -52,38 +52,44 @@ stages:
       - figures:
           cache: false
 
-  # Issue 6: the S² basin study at a modest N (conf/sweep/s2_basin.yaml; the full study is sweep.n=10000).
-  sweep_s2_basin:
-    cmd: python -m pipeline.sweep sweep=s2_basin sweep.n=40 sweep.max_steps=20000 sweep.grid.n=8 "sweep.grid.kp=[1.0,10.0]" "sweep.grid.f_diss=[-1.0,-10.0]" progress=false
-    deps:
-      - pipeline/sweep.py
-      - pipeline/batch.py
-      - pipeline/basin.py
-      - pipeline/sampling.py
-      - pipeline/config.py
-      - pipeline/families
-      - pipeline/geometry
-      - pipeline/control
-      - conf/study.yaml
-      - conf/sweep/s2_basin.yaml
-      - conf/experiment/s2_run1.yaml
-      - conf/controller
-    outs:
-      - results/sweeps/s2_basin/outcomes.parquet
-    metrics:
-      - results/sweeps/s2_basin/summary.json:
-          cache: false
+  # Issue 6: the basin studies at a modest N (listed in conf/pipeline.yaml, configs in conf/sweep/).
+  sweep:
+    foreach: ${sweeps}
+    do:
+      cmd: python -m pipeline.sweep sweep=${key} ${item.args} progress=false
+      deps:
+        - pipeline/sweep.py
+        - pipeline/batch.py
+        - pipeline/basin.py
+        - pipeline/sampling.py
+        - pipeline/config.py
+        - pipeline/families
+        - pipeline/geometry
+        - pipeline/control
+        - pipeline/rigid_body.py
+        - conf/study.yaml
+        - conf/sweep/${key}.yaml
+        - conf/experiment
+        - conf/controller
+        - conf/inertia
+      outs:
+        - results/sweeps/${key}/outcomes.parquet
+      metrics:
+        - results/sweeps/${key}/summary.json:
+            cache: false
 
-  sweep_figures_s2_basin:
-    cmd: python -m pipeline.sweep_figures --sweep results/sweeps/s2_basin --out results/sweeps/s2_basin/figures
-    deps:
-      - pipeline/sweep_figures.py
-      - pipeline/plotting.py
-      - results/sweeps/s2_basin/outcomes.parquet
-      - results/sweeps/s2_basin/summary.json
-    outs:
-      - results/sweeps/s2_basin/figures:
-          cache: false
+  sweep_figures:
+    foreach: ${sweeps}
+    do:
+      cmd: python -m pipeline.sweep_figures --sweep results/sweeps/${key} --out results/sweeps/${key}/figures
+      deps:
+        - pipeline/sweep_figures.py
+        - pipeline/plotting.py
+        - results/sweeps/${key}/outcomes.parquet
+        - results/sweeps/${key}/summary.json
+      outs:
+        - results/sweeps/${key}/figures:
+            cache: false
 
   report:
     cmd: python -m pipeline.report
@@ -94,6 +100,7 @@ stages:
       - figures
       - ERRATA.md
       - results/sweeps/s2_basin/summary.json
+      - results/sweeps/so3_basin/summary.json
     outs:
       - results/REPORT.md:
           cache: false

@@ -57,7 +57,7 @@ def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path)
     cfg = (summary.get("config") or {}).get("sweep", {})
     lines = [f"### {name}", "",
              f"{summary.get('n')} initial states per law (seed {summary.get('seed')}), horizon {fmt(cfg.get('horizon'))} s, "
-             f"reference and gains of `{cfg.get('experiment')}`. Regenerate: `dvc repro sweep_{name}` or "
+             f"reference and gains of `{cfg.get('experiment')}`. Regenerate: `dvc repro sweep@{name}` or "
              f"`python -m pipeline.sweep sweep={name} sweep.n=<n>`. `not_converged` includes the rows stopped by "
              f"`sweep.max_steps` (column step_limited).", ""]
     header = ["law", *[f"{o} [95% CI]" for o in OUTCOMES], "step_limited", "median peak |u|"]

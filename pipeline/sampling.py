@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import sphere
+from .geometry import so3, sphere
 
 
 def uniform_sphere(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -35,3 +35,10 @@ def s2_initial_states(seed: int, n: int, velocity_std: float) -> tuple[np.ndarra
     rng = np.random.default_rng(seed)
     q = uniform_sphere(rng, n)
     return q, tangent_gaussian(rng, q, velocity_std)
+
+
+def so3_initial_states(seed: int, n: int, omega_std: float) -> tuple[np.ndarray, np.ndarray]:
+    """(R(0), Ω(0)) for n system initial states, ``(n, 3, 3)`` and ``(n, 3)``, from ``default_rng(seed)``."""
+    rng = np.random.default_rng(seed)
+    R = so3.random_rotation(rng, (n,))
+    return R, omega_std * rng.standard_normal((n, 3))

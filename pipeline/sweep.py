@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import sys
 import time
-import warnings
 from pathlib import Path
 
 import hydra
@@ -28,11 +27,8 @@ from .cli import run_hydra, stage_task
 from .basin import summarise
 from .batch import BatchSettings, outcome_names, simulate_batch
 from .config import ConfigError, RunSpec, SweepSpec, config_hash, run_spec, sweep_spec, to_plain
-from .control.bullo_murray_s2 import velocity_error
 from .families import FAMILIES
-from .geometry import sphere
 from .provenance import provenance
-from .sampling import s2_initial_states
 
 
 def law_spec(sweep: SweepSpec, law: str, overrides: tuple[str, ...] = ()) -> RunSpec:
@@ -43,24 +39,16 @@ def law_spec(sweep: SweepSpec, law: str, overrides: tuple[str, ...] = ()) -> Run
     except hydra.errors.MissingConfigException as err:
         raise ConfigError("sweep.laws" if law else "sweep.experiment", law, str(err).splitlines()[0]) from None
     spec = run_spec(to_plain(cfg))
-    if spec.family != "s2":
-        raise ConfigError("sweep.experiment", sweep.experiment, f"is on {spec.family}; this study samples S² states")
+    if not hasattr(FAMILIES[spec.family], "basin_initial_states"):
+        raise ConfigError("sweep.experiment", sweep.experiment,
+                          f"is on {spec.family}; basin studies sample S² or SO(3) states")
     return spec
 
 
 def initial_states(spec: RunSpec, sweep: SweepSpec, n: int, seed: int) -> tuple[np.ndarray, dict]:
-    """x0 ``(n, 12)``: sampled system states with the experiment's reference state; and descriptive columns."""
-    fam = FAMILIES[spec.family]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        ref0, _ = fam.initial_state(spec)
-    q, v = s2_initial_states(seed, n, sweep.velocity_std)
-    qr, vr = np.broadcast_to(ref0[6:9], q.shape), np.broadcast_to(ref0[9:12], q.shape)
-    x0 = np.concatenate([q, v, qr, vr], axis=1)
-    cols = {"sample": np.arange(n), "q0_x": q[:, 0], "q0_y": q[:, 1], "q0_z": q[:, 2], "v0_x": v[:, 0],
-            "v0_y": v[:, 1], "v0_z": v[:, 2], "initial_angle": sphere.great_circle_angle(q, qr),
-            "initial_rel_speed": np.linalg.norm(velocity_error(q, v, qr, vr), axis=1)}
-    return x0, cols
+    """x0 ``(n, d)``: sampled system states (the family's sampler) with the experiment's reference state; and
+    descriptive columns (always ``sample``, ``initial_angle``, ``initial_rel_speed``)."""
+    return FAMILIES[spec.family].basin_initial_states(spec, seed, n, sweep.velocity_std)
 
 
 def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show: bool) -> dict:
@@ -77,7 +65,15 @@ def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show:
     return res
 
 
-def _frame(res: dict, cols: dict, law: str, kp: float, f_diss: float, part: str) -> pd.DataFrame:
+def _scalar(f) -> float:
+    """A gain as one table cell: the number, or the common value of a diagonal; NaN for an anisotropic diagonal
+    (its full value is in summary.json)."""
+    vals = np.atleast_1d(np.asarray(f, dtype=float))
+    return float(vals[0]) if np.all(vals == vals[0]) else float("nan")
+
+
+def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.DataFrame:
+    f_diss = _scalar(f_diss)
     out = {k: v for k, v in res.items() if not k.startswith("_")}
     out["outcome"] = outcome_names(out["outcome"]).astype(str)
     return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
@@ -85,12 +81,13 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss: float, part: str)
 
 def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
     sweep = sweep_spec(cfg_plain.get("sweep"))
-    frames, per_law, grid_rows = [], {}, []
+    frames, per_law, grid_rows, families = [], {}, [], set()
     for law in sweep.laws:
         spec = law_spec(sweep, law)
+        families.add(spec.family)
         x0, cols = initial_states(spec, sweep, sweep.n, sweep.seed)
         res = run_batch(spec, sweep, x0, f"{sweep.name}/{law}", show)
-        frames.append(_frame(res, cols, law, spec.controller.kp, float(spec.controller.f_diss), "basin"))
+        frames.append(_frame(res, cols, law, spec.controller.kp, spec.controller.f_diss, "basin"))
         per_law[law] = {**summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"]),
                         "kp": spec.controller.kp, "f_diss": spec.controller.f_diss, "wall_s": res["_wall_s"],
                         "states_per_s": sweep.n / res["_wall_s"]}
@@ -109,7 +106,7 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
     table = pd.concat(frames, ignore_index=True)
     (out_dir / "summary.json").unlink(missing_ok=True)  # summary.json marks a finished study
     io.write_parquet(out_dir / "outcomes.parquet", table)
-    summary = {"name": sweep.name, "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
+    summary = {"name": sweep.name, "family": "/".join(sorted(families)), "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
                "laws": per_law, "grid": grid_rows, "config": cfg_plain, "config_hash": config_hash(cfg_plain),
                "provenance": provenance()}
     io.write_json(out_dir / "summary.json", summary)

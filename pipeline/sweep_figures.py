@@ -16,10 +16,15 @@ from . import io, plotting
 from .batch import OUTCOMES
 
 COLORS = {"converged": "tab:green", "breakdown": "tab:red", "not_converged": "tab:gray"}
+AXIS_LABELS = {  # family → (initial angle, initial relative speed), as computed by the family's basin_initial_states
+    "s2": (r"initial angle to the reference [rad]", r"$|\dot\gamma - T\dot\gamma_r|(0)$ [rad/s]"),
+    "so3": (r"initial angle of $R_r^\top R$ [rad]", r"$|\Omega - \mathrm{Ad}_{R^{-1}R_r} v_r|(0)$ [rad/s]"),
+}
 
 
-def basin_figure(table: pd.DataFrame):
+def basin_figure(table: pd.DataFrame, family: str = "s2"):
     """Outcome over the initial state: initial angle to the reference against initial relative speed, one panel per law."""
+    xlabel, ylabel = AXIS_LABELS[family]
     laws = list(dict.fromkeys(table["law"]))
     fig, axes = plotting.figure(len(laws), height_in=1.0 + 1.3 * len(laws))
     with plt.rc_context(plotting.STYLE):
@@ -29,10 +34,10 @@ def basin_figure(table: pd.DataFrame):
                 pts = sub[sub["outcome"] == name]
                 ax.scatter(pts["initial_angle"], pts["initial_rel_speed"], s=2, color=COLORS[name],
                            label=f"{name} ({len(pts)})", rasterized=True)
-            ax.set_ylabel(r"$|\dot\gamma - T\dot\gamma_r|(0)$")
+            ax.set_ylabel(ylabel)
             ax.set_title(law)
             ax.legend(loc="upper right", frameon=False, markerscale=3)
-        axes[-1].set_xlabel(r"initial angle to the reference [rad]")
+        axes[-1].set_xlabel(xlabel)
     return fig
 
 
@@ -71,7 +76,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     summary = io.read_json(d / "summary.json")
     table = pd.read_parquet(d / "outcomes.parquet")
-    written = plotting.save(basin_figure(table[table["part"] == "basin"]), out / f"{summary['name']}_basin")
+    basin = basin_figure(table[table["part"] == "basin"], summary.get("family", "s2"))
+    written = plotting.save(basin, out / f"{summary['name']}_basin")
     for law in dict.fromkeys(r["law"] for r in summary["grid"]):
         written += plotting.save(grid_figure(summary["grid"], law), out / f"{summary['name']}_grid_{law}")
     print(f"wrote {len(written)} files to {out}/")

@@ -102,3 +102,29 @@ def test_converged_requires_settling_below_tolerance():
     assert classify_trajectory(t, np.array([1, 1, 1, 1, 1]), "ok") == "not_converged"
     assert classify_trajectory(t, np.array([1, 1e-4, 1e-4, 1e-4, 1e-4]), "breakdown") == "breakdown"
     assert CONVERGED == 0
+
+
+@pytest.mark.parametrize("controller", ["agat_lie", "bullo_murray"])
+def test_so3_batch_agrees_with_single_run(make_spec, controller):
+    """SO(3) (the same family vector field, nearest-rotation projection after every step): on the paper's IC (i) plus
+    2 Haar-sampled states, T = 40 s, the batch gives the single-run DOP853 path's outcome class and, where both
+    converge, its final error to 1e-6 rad."""
+    from pipeline.families import so3
+
+    spec = make_spec("experiment=so3_ic1", f"controller={controller}", "horizon=40.0", "output_dt=0.01")
+    paper, _ = so3.initial_state(spec)
+    sampled, _ = so3.basin_initial_states(spec, 5, 2, 1.0)
+    x0 = np.vstack([paper[None], sampled])
+    out = simulate_batch(so3.batch_system(spec), x0, BatchSettings(horizon=40.0, **SETTINGS))
+    names = outcome_names(out["outcome"])
+    converged = 0
+    for i in range(x0.shape[0]):
+        res = simulate(so3.build(spec), x0[i], spec.horizon, spec.output_dt, spec.solver, spec.controller.u_max)
+        R, _, Rr, _ = so3.split(res.x)
+        err = so3.tracking_error(R, Rr)
+        cls = classify_trajectory(res.t, err, res.status)
+        assert names[i] == cls, (i, names[i], cls)
+        if cls == "converged":
+            converged += 1
+            assert abs(out["final_error"][i] - err[-1]) < 1e-6
+    assert converged >= 1  # the final-error comparison was exercised

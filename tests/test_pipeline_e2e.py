@@ -52,11 +52,12 @@ def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
     assert (copy / "results" / "metrics.json").is_file()
     for ext in ("csv", "md", "tex"):
         assert (copy / "results" / "tables" / f"metrics.{ext}").is_file()
-    for sweep in yaml.safe_load((copy / "dvc.yaml").read_text())["stages"]:
-        if sweep.startswith("sweep_") and not sweep.startswith("sweep_figures"):
-            folder = copy / "results" / "sweeps" / sweep.removeprefix("sweep_")
-            assert (folder / "outcomes.parquet").is_file() and (folder / "summary.json").is_file(), sweep
-            assert list((folder / "figures").glob("*.png")), sweep
+    sweeps = yaml.safe_load((copy / "conf" / "pipeline.yaml").read_text())["sweeps"]
+    assert set(sweeps) >= {"s2_basin", "so3_basin"}
+    for sweep in sweeps:
+        folder = copy / "results" / "sweeps" / sweep
+        assert (folder / "outcomes.parquet").is_file() and (folder / "summary.json").is_file(), sweep
+        assert list((folder / "figures").glob("*.png")), sweep
     assert not list(copy.rglob("*.tmp")), "a temporary file was left behind"
 
     second = subprocess.run(dvc + ["repro"], cwd=copy, env=env, capture_output=True, text=True)

@@ -53,3 +53,46 @@ def test_seed_determines_the_sample():
     np.testing.assert_array_equal(q1, q2)
     np.testing.assert_array_equal(v1, v2)
     assert not np.allclose(q1, q3)
+
+
+def _angle_cdf(theta):
+    """CDF of the rotation angle of a Haar-uniform rotation: density (1 − cos θ)/π on [0, π] (Weyl's formula)."""
+    return (theta - np.sin(theta)) / np.pi
+
+
+def test_rotations_haar_uniform_angle_and_axis():
+    """R ~ Haar on SO(3) ⇔ (by conjugation invariance and Weyl's integration formula) the rotation angle has density
+    (1 − cos θ)/π and the axis is uniform on S², independent of it. KS test of the angle against that CDF and of the
+    axis z against U(−1, 1), at seed 13; RᵀR = I and det R = 1 to 1e-12."""
+    from pipeline.geometry import so3
+    from pipeline.sampling import so3_initial_states
+
+    R, w = so3_initial_states(13, N, 1.0)
+    np.testing.assert_allclose(R.transpose(0, 2, 1) @ R, np.broadcast_to(np.eye(3), R.shape), atol=1e-12)
+    np.testing.assert_allclose(np.linalg.det(R), 1.0, atol=1e-12)
+    theta = so3.rotation_angle(R)
+    assert stats.kstest(theta, _angle_cdf).pvalue > ALPHA
+    axis = so3.log(R)
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    assert stats.kstest(axis[:, 2], stats.uniform(-1, 2).cdf).pvalue > ALPHA
+
+
+def test_haar_angle_test_rejects_uniform_euler_angles():
+    """The angle-KS test has power: ZYZ Euler angles drawn uniformly (not Haar) are rejected at seed 13."""
+    from pipeline.geometry import so3
+
+    rng = np.random.default_rng(13)
+    a, b, c = rng.uniform(0, 2 * np.pi, N), rng.uniform(0, np.pi, N), rng.uniform(0, 2 * np.pi, N)
+    z, y = np.array([0, 0, 1.0]), np.array([0, 1.0, 0])
+    R = so3.exp(a[:, None] * z) @ so3.exp(b[:, None] * y) @ so3.exp(c[:, None] * z)
+    assert stats.kstest(so3.rotation_angle(R), _angle_cdf).pvalue < ALPHA
+
+
+def test_angular_velocities_isotropic_gaussian_with_configured_std():
+    """Ω(0) components are N(0, std²) (KS against the normal CDF) with equal variances (Levene), seed 17, std 0.7."""
+    from pipeline.sampling import so3_initial_states
+
+    _, w = so3_initial_states(17, N, 0.7)
+    for comp in w.T:
+        assert stats.kstest(comp, stats.norm(0, 0.7).cdf).pvalue > ALPHA
+    assert stats.levene(*w.T).pvalue > ALPHA

@@ -8,6 +8,7 @@ Reference  (eq. ``130``): γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref, u_ref co
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Mapping
 
@@ -140,6 +141,24 @@ def batch_system(spec: RunSpec):
 
     return BatchSystem(vector_field=vector_field(spec), project=project,
                        error=lambda x: tracking_error(x[..., 0:3], x[..., 6:9]), dim=12)
+
+
+def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
+    """x0 ``(n, 12)`` for a basin study: γ(0) uniform on S², γ̇(0) isotropic Gaussian in T_γS² (std ``velocity_std``
+    per tangent coordinate), with the experiment's reference state; and descriptive columns (initial angle to the
+    reference, initial relative speed |γ̇ − Tγ̇_r| with the Remark-4 transport T)."""
+    from ..sampling import s2_initial_states
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref0, _ = initial_state(spec)
+    q, v = s2_initial_states(seed, n, velocity_std)
+    qr, vr = np.broadcast_to(ref0[6:9], q.shape), np.broadcast_to(ref0[9:12], q.shape)
+    x0 = np.concatenate([q, v, qr, vr], axis=1)
+    cols = {"sample": np.arange(n), **vector_columns("q0", q), **vector_columns("v0", v),
+            "initial_angle": tracking_error(q, qr),
+            "initial_rel_speed": np.linalg.norm(bullo_murray_s2.velocity_error(q, v, qr, vr), axis=1)}
+    return x0, cols
 
 
 def lyapunov(spec: RunSpec, x: np.ndarray) -> np.ndarray:

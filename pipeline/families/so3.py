@@ -9,6 +9,7 @@ Rotations are re-orthogonalised (nearest rotation, SVD) after every accepted ste
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Mapping
 
@@ -147,23 +148,55 @@ def gains(spec: RunSpec) -> LieGains:
     return LieGains.diagonal(c.kp, c.p, f)
 
 
-def build(spec: RunSpec) -> ClosedLoop:
+def vector_field(spec: RunSpec):
+    """(t, x) ↦ (ẋ, u) with x ``(..., 24)``: the one closed-loop vector field of the single-run and batch paths."""
     I = spec.inertia.array
     Id = np.asarray(spec.experiment.ref_inertia)
     g = gains(spec)
     law = CONTROLS[spec.controller.law]
 
-    def control(t, x):
+    def field(t, x):
         R, w, Rr, vr = split(np.asarray(x))
-        return law(g, I, R, w, Rr, vr, angular_acceleration(Id, vr))
-
-    def rhs(t, x):
-        R, w, Rr, vr = split(x)
         dvr = angular_acceleration(Id, vr)
         u = law(g, I, R, w, Rr, vr, dvr)
-        return join(R @ so3.hat(w), angular_acceleration(I, w, u), Rr @ so3.hat(vr), dvr)
+        return join(R @ so3.hat(w), angular_acceleration(I, w, u), Rr @ so3.hat(vr), dvr), u
 
-    return ClosedLoop(rhs=rhs, control=control, project=project, drift=drift)
+    return field
+
+
+def build(spec: RunSpec) -> ClosedLoop:
+    field = vector_field(spec)
+    return ClosedLoop(rhs=lambda t, x: field(t, x)[0], control=lambda t, x: field(t, x)[1], project=project,
+                      drift=drift)
+
+
+def batch_system(spec: RunSpec):
+    """The same closed loop for ``pipeline.batch``: states ``(N, 24)``, both attitudes re-orthogonalised (nearest
+    rotation) after every accepted step — the projection the single-run path uses."""
+    from ..batch import BatchSystem
+
+    return BatchSystem(vector_field=vector_field(spec), project=project,
+                       error=lambda x: tracking_error(*split(x)[0::2]), dim=24)
+
+
+def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
+    """x0 ``(n, 24)`` for a basin study: R(0) Haar-uniform on SO(3), Ω(0) isotropic Gaussian (std ``velocity_std``
+    per body axis, rad/s), with the experiment's reference state; and descriptive columns (initial angle = rotation
+    angle of R_rᵀR, initial relative speed = |Ω − Ad_{R⁻¹R_r} v_r|)."""
+    from ..sampling import so3_initial_states
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref0, _ = initial_state(spec)
+    R, w = so3_initial_states(seed, n, velocity_std)
+    _, _, Rr, vr = split(ref0)
+    Rr, vr = np.broadcast_to(Rr, R.shape), np.broadcast_to(vr, w.shape)
+    x0 = join(R, w, Rr, vr)
+    Rf = R.reshape(n, 9)
+    cols = {"sample": np.arange(n), **{f"R0_{i + 1}{j + 1}": Rf[:, 3 * i + j] for i in range(3) for j in range(3)},
+            **vector_columns("Omega0", w), "initial_angle": tracking_error(R, Rr),
+            "initial_rel_speed": np.linalg.norm(bullo_murray.velocity_error(R, w, Rr, vr), axis=1)}
+    return x0, cols
 
 
 def tracking_error(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:

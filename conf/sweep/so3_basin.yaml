@@ -1,0 +1,23 @@
+# Basin study on SO(3) (issue 6): n system initial states (R Haar-uniform on SO(3), Ω isotropic Gaussian) against the
+# reference, inertia and gains of `experiment`, for every controller in `laws`; plus a (K_p, F_diss) grid.
+#   python -m pipeline.sweep sweep=so3_basin sweep.n=10000
+# On SO(3), K_p multiplies P (the paper's SO(3) gain; K_p = 1 in the experiment) and a scalar F_diss is the diagonal
+# F_diss·I.
+name: so3_basin
+experiment: so3_ic1
+laws: [agat_lie, bullo_murray]
+n: 200                 # modest default; use sweep.n=10000 for the study
+seed: 20240602
+velocity_std: 1.0      # rad/s per body axis
+horizon: 60.0           # the paper's SO(3) gains are overdamped: none of its own runs settles below 1e-3 by 20 s
+tol: 1.0e-3            # converged: the error settles below tol by the horizon (same rule as the single-run t_settle)
+method: dopri5
+rtol: 1.0e-8
+atol: 1.0e-10
+max_steps: 20000
+chunk: 20000
+grid:
+  laws: [agat_lie, bullo_murray]
+  kp: [0.25, 1.0, 4.0]
+  f_diss: [-1.0, -3.5, -10.0]
+  n: 50
