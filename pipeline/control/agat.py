@@ -90,8 +90,37 @@ def error_acceleration(errmap: ErrorMap, q, v, a, qr, vr, ar) -> np.ndarray:
 
 
 def min_norm_tangent_solution(M: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """u = M⁺ b, the minimum-norm least-squares solution (Remark 1), shapes ``(..., m, m)``, ``(..., m)``."""
-    return _apply1(np.linalg.pinv(M, rcond=PINV_RCOND), b)
+    """u = M⁺ b, the minimum-norm least-squares solution (Remark 1), shapes ``(..., m, m)``, ``(..., m)``.
+
+    Rank-1 fast path (m = 3): if M = σ₁ a cᵀ has rank one, M⁺ = Mᵀ / ‖M‖²_F exactly (then ‖M‖_F = σ₁ and
+    M⁺ = c aᵀ/σ₁). On S² and on the Lissajous curve M = P_E d1E P_γ always has rank ≤ 1 (the rows of d1E are multiples
+    of one covector), and this closed form costs a few multiply-adds where the SVD of ``np.linalg.pinv`` costs ≈ 60 %
+    of a batched evaluation of the law. The rank test uses Cauchy–Binet: the sum of the squared 2 × 2 minors (the
+    squared cross products of the rows) is Σ_{i<j} σ_i²σ_j², and a row counts as rank one when it is
+    ≤ ``PINV_RCOND``² ‖M‖⁴_F — i.e. σ₂/σ₁ ≤ ``PINV_RCOND`` within a factor 3, the pseudo-inverse's own cut-off. The
+    other rows (rank 2 or 3) go through ``np.linalg.pinv``. M = 0 gives u = 0, as M⁺ = 0.
+    """
+    if M.shape[-2:] != (3, 3):
+        return _apply1(np.linalg.pinv(M, rcond=PINV_RCOND), b)
+    r0, r1, r2 = M[..., 0, :], M[..., 1, :], M[..., 2, :]
+    minors2 = _cross2(r0, r1) + _cross2(r0, r2) + _cross2(r1, r2)
+    fro2 = np.einsum("...ij,...ij->...", M, M)
+    rank1 = minors2 <= PINV_RCOND**2 * fro2 * fro2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.where((fro2 > 0)[..., None], np.einsum("...ji,...j->...i", M, b) / fro2[..., None], 0.0)
+    if not np.all(rank1):
+        full = ~rank1
+        u = np.array(u, copy=True)
+        u[full] = _apply1(np.linalg.pinv(M[full], rcond=PINV_RCOND), b[full])
+    return u
+
+
+def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """|a × b|², shapes ``(..., 3)`` → ``(...)``."""
+    x = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    y = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    z = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return x * x + y * y + z * z
 
 
 def agat_control(

@@ -72,3 +72,50 @@ def test_singular_states_give_non_finite_control():
 def test_unknown_variant_is_refused():
     with pytest.raises(ValueError, match="controller.variant"):
         agat_control("bogus", GAINS, sphere.SPHERE, EM, HEIGHT_Z, *[np.eye(3)[0]] * 5)
+
+
+def _pinv_solution(M, b):
+    from pipeline.control.agat import PINV_RCOND
+
+    return np.einsum("...ij,...j->...i", np.linalg.pinv(M, rcond=PINV_RCOND), b)
+
+
+@pytest.mark.parametrize("rank", [0, 1, 2, 3])
+def test_min_norm_solution_equals_pseudo_inverse_for_every_rank(rank):
+    """min_norm_tangent_solution = M⁺b (numpy's SVD pseudo-inverse, same rcond) to 1e-12 relative, for batches of
+    random 3 × 3 matrices of rank 0–3 (rank one: outer products, the fast path M⁺ = Mᵀ/‖M‖²_F), mixed in one batch with
+    full-rank rows so both paths run together; and for broadcast (non-batched) input."""
+    from pipeline.control.agat import min_norm_tangent_solution
+
+    rng = np.random.default_rng(rank)
+    n = 500
+    A = rng.normal(size=(n, 3, 3))
+    U, _, Vt = np.linalg.svd(A)
+    sig = np.exp(rng.uniform(-3, 3, size=(n, 3))) * (np.arange(3) < rank)
+    M = np.concatenate([(U * sig[:, None, :]) @ Vt, rng.normal(size=(50, 3, 3))])
+    b = rng.normal(size=(M.shape[0], 3))
+    u = min_norm_tangent_solution(M, b)
+    ref = _pinv_solution(M, b)
+    scale = np.linalg.norm(ref, axis=-1) + np.linalg.norm(b, axis=-1) / np.maximum(np.linalg.norm(M, axis=(-2, -1)), 1e-300)
+    assert np.max(np.linalg.norm(u - ref, axis=-1) / scale) < 1e-12
+    np.testing.assert_allclose(min_norm_tangent_solution(M[3], b[3]), ref[3], rtol=1e-12, atol=1e-14)
+
+
+def test_min_norm_rank_one_path_holds_on_the_law_matrices():
+    """On S² the law's matrix M = P_E d1E P_γ has rank one at random states (all rows take the fast path) and the
+    control equals the one from numpy's pseudo-inverse to 1e-12 relative."""
+    from pipeline.control import agat as agat_mod
+
+    q, v, qr, vr, ar = random_states(300, 4)
+    u = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+    E, A1 = EM.E(q, qr), EM.d1E(q, qr)
+    M = sphere.tangent_projector(E) @ A1 @ sphere.tangent_projector(q)
+    minors = np.linalg.svd(M, compute_uv=False)
+    assert np.all(minors[:, 1] <= agat_mod.PINV_RCOND * minors[:, 0])
+    original = agat_mod.min_norm_tangent_solution
+    try:
+        agat_mod.min_norm_tangent_solution = _pinv_solution
+        u_ref = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+    finally:
+        agat_mod.min_norm_tangent_solution = original
+    np.testing.assert_allclose(u, u_ref, rtol=1e-12, atol=1e-12 * np.max(np.abs(u_ref)))
