@@ -81,10 +81,11 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.
 
 def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
     sweep = sweep_spec(cfg_plain.get("sweep"))
-    frames, per_law, grid_rows, families = [], {}, [], set()
+    frames, per_law, grid_rows, families, caps = [], {}, [], set(), set()
     for law in sweep.laws:
         spec = law_spec(sweep, law)
         families.add(spec.family)
+        caps.add(spec.controller.u_max)
         x0, cols = initial_states(spec, sweep, sweep.n, sweep.seed)
         res = run_batch(spec, sweep, x0, f"{sweep.name}/{law}", show)
         frames.append(_frame(res, cols, law, spec.controller.kp, spec.controller.f_diss, "basin"))
@@ -106,7 +107,9 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
     table = pd.concat(frames, ignore_index=True)
     (out_dir / "summary.json").unlink(missing_ok=True)  # summary.json marks a finished study
     io.write_parquet(out_dir / "outcomes.parquet", table)
-    summary = {"name": sweep.name, "family": "/".join(sorted(families)), "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
+    summary = {"name": sweep.name, "family": "/".join(sorted(families)),
+               "u_max": caps.pop() if len(caps) == 1 else None,
+               "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
                "laws": per_law, "grid": grid_rows, "config": cfg_plain, "config_hash": config_hash(cfg_plain),
                "provenance": provenance()}
     io.write_json(out_dir / "summary.json", summary)

@@ -1,4 +1,5 @@
-"""Stage ``sweep_figures``: results/sweeps/<name>/ → <out>/<name>_basin.{pdf,png} and <name>_grid_<law>.{pdf,png}.
+"""Stage ``sweep_figures``: results/sweeps/<name>/ → <out>/<name>_basin, <name>_peak_u and <name>_grid_<law>
+(each .pdf and .png).
 
     python -m pipeline.sweep_figures --sweep results/sweeps/s2_basin --out results/sweeps/s2_basin/figures
 """
@@ -41,6 +42,28 @@ def basin_figure(table: pd.DataFrame, family: str = "s2"):
     return fig
 
 
+def peak_u_figure(table: pd.DataFrame, u_max: float | None = None):
+    """The peak-|u| distribution per law: empirical CDF of max_t |u(t)| over the sampled states (log x; a law that
+    became singular counts at +inf and so never reaches 1), with the control cap marked."""
+    laws = list(dict.fromkeys(table["law"]))
+    fig, (ax,) = plotting.figure(1, height_in=2.0)
+    with plt.rc_context(plotting.STYLE):
+        for law in laws:
+            pu = np.sort(table.loc[table["law"] == law, "peak_u"].to_numpy(dtype=float))
+            finite = pu[np.isfinite(pu) & (pu > 0)]
+            ecdf = np.arange(1, finite.size + 1) / pu.size
+            ax.step(finite, ecdf, where="post", label=f"{law} (n = {pu.size})")
+        if u_max is not None:
+            ax.axvline(u_max, color="k", linestyle="--", linewidth=0.7)
+            ax.annotate("u_max", (u_max, 0.02), xytext=(-22, 0), textcoords="offset points", fontsize=6)
+        ax.set_xscale("log")
+        ax.set_ylim(0, 1.02)
+        ax.set_xlabel(r"peak $|u|$ over the run")
+        ax.set_ylabel("fraction of initial states")
+        ax.legend(loc="center", bbox_to_anchor=(0.5, 0.4), frameon=False)
+    return fig
+
+
 def grid_figure(rows: list[dict], law: str):
     """Fraction converged over the (K_p, F_diss) grid as a heatmap, annotated with the fractions."""
     rows = [r for r in rows if r["law"] == law]
@@ -78,6 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     table = pd.read_parquet(d / "outcomes.parquet")
     basin = basin_figure(table[table["part"] == "basin"], summary.get("family", "s2"))
     written = plotting.save(basin, out / f"{summary['name']}_basin")
+    written += plotting.save(peak_u_figure(table[table["part"] == "basin"], summary.get("u_max")),
+                             out / f"{summary['name']}_peak_u")
     for law in dict.fromkeys(r["law"] for r in summary["grid"]):
         written += plotting.save(grid_figure(summary["grid"], law), out / f"{summary['name']}_grid_{law}")
     print(f"wrote {len(written)} files to {out}/")
