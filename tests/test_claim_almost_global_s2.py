@@ -25,3 +25,21 @@ def test_paper_states_agat_exact_breaks_down_bullo_murray_converges(make_spec, e
         got[ctrl] = outcome_names(out["outcome"])[0]
     expected = {"agat_exact": "breakdown", "bullo_murray": "converged"}
     assert got == {c: expected[c] for c in controllers}
+
+
+def test_agat_exact_breaks_down_from_sampled_states_by_one_of_two_mechanisms(make_spec):
+    """Beyond the paper's states (cap lowered to u_max = 1e4 so that it is cheap; the mechanisms do not depend on it):
+    from 20 sampled states (uniform γ, Gaussian γ̇, s2_run1 reference) agat_exact never converges within 20 s — each
+    run breaks down, and by one of the two mechanisms the theory predicts: the error pendulum carried to the antipode
+    (θ → π, tests/test_claim_s2_run1_antipodal_breakdown.py) or the lateral-momentum spin-up at small θ
+    (|u| = L²/θ³, tests/test_claim_s2_run2_lateral_momentum.py: θ_b = (L²/u_max)^{1/3}, below 0.3 rad for
+    |L| < 16). The same sample with bullo_murray converges every time."""
+    spec = make_spec("experiment=s2_run1", "controller=agat_exact", "controller.u_max=1e4")
+    x0, _ = s2.basin_initial_states(spec, 3, 20, 1.0)
+    out = simulate_batch(s2.batch_system(spec), x0, BatchSettings(horizon=20.0, u_max=1e4, rtol=1e-8, atol=1e-10))
+    assert list(outcome_names(out["outcome"])) == ["breakdown"] * 20
+    theta_b = out["final_error"]
+    assert all((th < 0.3) or (th > 3.0) for th in theta_b), theta_b
+    bm = make_spec("experiment=s2_run1", "controller=bullo_murray")
+    out_bm = simulate_batch(s2.batch_system(bm), x0, BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10))
+    assert list(outcome_names(out_bm["outcome"])) == ["converged"] * 20
