@@ -52,6 +52,20 @@ def _fraction(cell: dict) -> str:
     return f"{fmt(cell['fraction'])} [{fmt(lo)}, {fmt(hi)}]"
 
 
+def basin_verdict(name: str, law: str, rec: dict) -> str:
+    """One line per law of a basin study: converged k/n with its 95 % Wilson interval, and the other classes."""
+    fr = rec["fractions"]
+    n = sum(v["count"] for v in fr.values())
+    conv = fr["converged"]
+    lo, hi = conv["wilson95"]
+    sl = rec.get("step_limited") or 0
+    rest = f"breakdown {fr['breakdown']['count']}, not converged {fr['not_converged']['count']}"
+    if sl:
+        rest += f" ({sl} of them stopped by sweep.max_steps)"
+    return (f"**{name} / {law}**: converged from {conv['count']} of {n} sampled initial states "
+            f"(95 % Wilson [{fmt(lo)}, {fmt(hi)}]); {rest}.")
+
+
 def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path) -> list[str]:
     """Fractions of each outcome with 95 % Wilson intervals per law, from a sweep's summary.json."""
     cfg = (summary.get("config") or {}).get("sweep", {})
@@ -91,6 +105,11 @@ def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) ->
         u_max = (metas[run_id].get("config") or {}).get("controller", {}).get("u_max")
         if run_id in metrics:
             lines.append(f"- {verdict(run_id, metrics[run_id], u_max)}")
+    sweeps = sorted((results / "sweeps").glob("*/summary.json")) if (results / "sweeps").exists() else []
+    for path in sweeps:
+        summary = io.read_json(path)
+        for law, rec in (summary.get("laws") or {}).items():
+            lines.append(f"- {basin_verdict(path.parent.name, law, rec)}")
     lines += ["", "## Metrics", "", to_markdown(["run"] + COLUMNS, [[r] + [metrics[r][k] for k in COLUMNS]
                                                                       for r in runs if r in metrics]), ""]
     lines += ["## Runs", ""]
@@ -119,7 +138,6 @@ def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) ->
     group_pngs = [p for p in sorted(figures.glob("*.png")) if not any(p.name.startswith(f"{r}_") for r in runs)]
     if group_pngs:
         lines += ["## Comparison figures", ""] + [f"![{p.stem}](../{figures.name}/{p.name})" for p in group_pngs] + [""]
-    sweeps = sorted((results / "sweeps").glob("*/summary.json")) if (results / "sweeps").exists() else []
     if sweeps:
         lines += ["## Basin studies", ""]
         for path in sweeps:
