@@ -8,6 +8,11 @@ A family module provides:
   observables(spec, t, x, u, drift) → columns of trajectory.parquet; always ``t``, ``error``, ``u_norm``, ``drift``,
                                   ``lyapunov`` plus the family's own
   FIGURES                       the figure makers (see ``pipeline.figures``)
+and, for basin studies (``pipeline.sweep``; S² and SO(3)):
+  vector_field(spec)            (t, x) ↦ (ẋ, u), broadcasting over a leading batch axis — the one copy of the
+                                  closed-loop math, used by ``build`` and ``batch_system`` alike
+  batch_system(spec)            → ``pipeline.batch.BatchSystem``
+  basin_initial_states(spec, seed, n, velocity_std) → (x0 ``(n, d)``, descriptive columns)
 """
 from __future__ import annotations
 
