@@ -2,16 +2,24 @@
 memory (nothing written)."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import settings
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
 from pipeline.config import run_spec, to_plain
 
 REPO = Path(__file__).resolve().parents[1]
+
+# Property tests draw the same examples on every run (`make test` in CI must not depend on luck); to explore new
+# random examples: HYPOTHESIS_PROFILE=explore make test  (or pytest --hypothesis-seed=N with that profile).
+settings.register_profile("deterministic", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "deterministic"))
 CONF = CONF_DIR = REPO / "conf"
 
 

@@ -78,7 +78,7 @@ def test_arc_length_against_adaptive_quadrature():
     total = quad(liss.speed, 0.0, 2 * np.pi, limit=1000, epsabs=1e-13, epsrel=1e-13)[0]
     assert abs(liss.LENGTH - total) < 1e-10
     for t in (0.3, 1.7, 3.0, 4.4, 6.0):
-        assert abs(liss.arc_length(t) - quad(liss.speed, 0.0, t, limit=500, epsabs=1e-13)[0]) < 1e-10
+        assert abs(liss.arc_length(t) - quad(liss.speed, 0.0, t, limit=500, epsabs=1e-13, epsrel=1e-13)[0]) < 1e-10
 
 
 @settings(max_examples=60, deadline=None)
@@ -102,7 +102,7 @@ def test_arc_distance_is_the_shorter_arc(a, b, c):
     assert dab <= liss.LENGTH / 2 + 1e-12
     assert dab <= liss.arc_distance(pa, pc) + liss.arc_distance(pc, pb) + 1e-10
     lo, hi = sorted((a, b))
-    inner = quad(liss.speed, lo, hi, limit=500, epsabs=1e-12)[0]
+    inner = quad(liss.speed, lo, hi, limit=500, epsabs=1e-12, epsrel=1e-12)[0]  # default epsrel 1.5e-8 is too loose
     assert abs(dab - min(inner, liss.LENGTH - inner)) < 1e-9
 
 
