@@ -42,6 +42,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from .analysis import settling_time
+from .geometry.linalg import dot
 
 OUTCOMES = ("converged", "breakdown", "not_converged")
 CONVERGED, BREAKDOWN, NOT_CONVERGED = range(3)
@@ -91,7 +92,7 @@ def rk4_projected_step(system: BatchSystem, t: float, x: np.ndarray, h: float) -
 
 def _norm_or_inf(u: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore", over="ignore"):
-        n = np.sqrt(np.einsum("...i,...i->...", u, u))
+        n = np.sqrt(dot(u, u))
     return np.where(np.isfinite(n), n, np.inf)
 
 

@@ -55,13 +55,17 @@ def metrics_for(run_dirs: dict[str, Path], plots_dir: Path | None = None) -> dic
     return out
 
 
+def write_table(tables_dir: Path, name: str, header: list, rows: list) -> None:
+    """``tables_dir/<name>.{csv,md,tex}`` from one header and row list."""
+    for ext, render in (("csv", to_csv), ("md", to_markdown), ("tex", to_latex)):
+        io.write_text(tables_dir / f"{name}.{ext}", render(header, rows))
+
+
 def write_outputs(metrics: dict[str, dict], metrics_path: Path, tables_dir: Path) -> None:
     header = ["run"] + [k for k in METRIC_KEYS if k != "config_hash"]
     rows = [[run] + [rec[k] for k in header[1:]] for run, rec in metrics.items()]
     io.write_json(metrics_path, metrics)
-    io.write_text(tables_dir / "metrics.csv", to_csv(header, rows))
-    io.write_text(tables_dir / "metrics.md", to_markdown(header, rows))
-    io.write_text(tables_dir / "metrics.tex", to_latex(header, rows))
+    write_table(tables_dir, "metrics", header, rows)
 
 
 SO3_EFFORT_KEYS = ("status", "error_t20", "t_settle", "u_peak", "u_l2sq", "u_l1")
@@ -76,9 +80,7 @@ def write_so3_effort(metrics: dict[str, dict], tables_dir: Path) -> bool:
         return False
     header = ["experiment", "law", *SO3_EFFORT_KEYS]
     rows = [[*r.split("-", 1), *(rec[k] for k in SO3_EFFORT_KEYS)] for r, rec in sorted(runs.items())]
-    io.write_text(tables_dir / "so3_effort.csv", to_csv(header, rows))
-    io.write_text(tables_dir / "so3_effort.md", to_markdown(header, rows))
-    io.write_text(tables_dir / "so3_effort.tex", to_latex(header, rows))
+    write_table(tables_dir, "so3_effort", header, rows)
     return True
 
 

@@ -122,7 +122,8 @@ def sphere_figure(ref, sys, title: str = ""):
     return fig
 
 
-def _series(meta: dict, traj) -> tuple:
+def series(meta: dict, traj) -> tuple:
+    """One run as an ``error_effort_figure`` series: (t, error, u_norm, status, t_end)."""
     return (traj["t"].to_numpy(), traj["error"].to_numpy(), traj["u_norm"].to_numpy(), meta["status"], meta["t_end"])
 
 
@@ -135,7 +136,7 @@ def embedded_run_figures(run_id: str, meta: dict, traj, view_3d, name_3d: str, e
     return {
         "coordinates": coordinates_figure(t, ref, sys, meta["status"], meta["t_end"]),
         name_3d: view_3d(ref, sys, run_id),
-        "error_effort": error_effort_figure({run_id.split("-", 1)[1]: _series(meta, traj)}, error_label=error_label),
+        "error_effort": error_effort_figure({run_id.split("-", 1)[1]: series(meta, traj)}, error_label=error_label),
     }
 
 
@@ -145,5 +146,5 @@ def compare_by_experiment(runs: dict, error_label: str = "tracking error [rad]")
     by_exp: dict[str, dict] = {}
     for run_id, (meta, traj) in runs.items():
         exp, ctrl = run_id.split("-", 1)
-        by_exp.setdefault(exp, {})[ctrl] = _series(meta, traj)
+        by_exp.setdefault(exp, {})[ctrl] = series(meta, traj)
     return {f"{exp}_compare": error_effort_figure(series, error_label=error_label) for exp, series in by_exp.items()}

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .geometry import so3
+from .geometry.linalg import dot
 
 
 def gyroscopic(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -34,7 +35,7 @@ def attitude_rate(R: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 def energy(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Kinetic energy ½⟨Ω, 𝕀Ω⟩, shape ``(...)``."""
-    return 0.5 * np.einsum("...i,...i->...", omega, so3.matvec(np.asarray(inertia, dtype=float), omega))
+    return 0.5 * dot(omega, so3.matvec(np.asarray(inertia, dtype=float), omega))
 
 
 def momentum_norm(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:

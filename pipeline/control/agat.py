@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry.linalg import dot
 from .error_maps import ErrorMap
 from .navigation import LinearNavigation
 
@@ -147,12 +148,13 @@ def agat_control(
         Edot = _apply1(A1, v) + _apply1(A2, vr)
         designed = -gains.kp * nav.grad(E) + gains.f_diss * Edot
         d11 = _apply2(errmap.d1d1E(q, qr), v, v)
-        d12 = _apply2(errmap.d1d2E(q, qr), v, vr)
+        T21 = errmap.d2d1E(q, qr)  # one evaluation serves d1d2E (its (j, k) transpose) and the printed d2d1E term
+        d12 = _apply2(np.swapaxes(T21, -1, -2), v, vr)
         d22 = _apply2(errmap.d2d2E(q, qr), vr, vr)
         if variant == "exact":
             rhs = designed - _apply1(A1, manifold.constraint_acceleration(q, v)) - _apply1(A2, ar) - d11 - 2.0 * d12 - d22
         elif variant == "printed":
-            d21 = _apply2(errmap.d2d1E(q, qr), vr, v)  # d2(d1E)(γ̇_r, γ̇): equals d12 by symmetry of mixed partials
+            d21 = _apply2(T21, vr, v)  # d2(d1E)(γ̇_r, γ̇): equals d12 by symmetry of mixed partials
             ddt_d2E_vr = d12 + d22 + _apply1(A2, ar)
             rhs = designed - d11 + d21 + ddt_d2E_vr
         else:  # validated at the config boundary; kept as a guard for library callers
@@ -172,4 +174,4 @@ def agat_control(
 
 def closed_loop_lyapunov(gains: AgatGains, nav: LinearNavigation, E: np.ndarray, Edot: np.ndarray) -> np.ndarray:
     """E_cl = K_p ψ(E) + ½ |Ė|² (proof of Lemma ``lem1``), shape ``(...)``."""
-    return gains.kp * nav.value(E) + 0.5 * np.einsum("...i,...i->...", Edot, Edot)
+    return gains.kp * nav.value(E) + 0.5 * dot(Edot, Edot)

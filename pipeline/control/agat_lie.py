@@ -59,6 +59,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import so3
+from ..geometry.linalg import dot
 from ..rigid_body import gyroscopic
 
 
@@ -121,4 +122,4 @@ def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np
     """V = K_p ψ(E) + ½⟨η, 𝕀η⟩ (Lemma ``lem1`` for the error dynamics ``errdynlie``), shape ``(...)``."""
     E = error_map(R, R_ref)
     eta = error_velocity(R, omega, v_ref)
-    return gains.kp * psi(gains.P, E) + 0.5 * np.einsum("...i,...i->...", eta, so3.matvec(inertia, eta))
+    return gains.kp * psi(gains.P, E) + 0.5 * dot(eta, so3.matvec(inertia, eta))

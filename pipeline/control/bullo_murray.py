@@ -38,6 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import so3
+from ..geometry.linalg import dot
 from .agat_lie import LieGains, dpsi, psi
 
 
@@ -70,5 +71,4 @@ def bullo_murray_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, 
 def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩ (Bullo–Murray's error energy), shape ``(...)``."""
     ve = velocity_error(R, omega, R_ref, v_ref)
-    return gains.kp * psi(gains.P, tracking_error(R, R_ref)) + 0.5 * np.einsum(
-        "...i,...i->...", ve, so3.matvec(inertia, ve))
+    return gains.kp * psi(gains.P, tracking_error(R, R_ref)) + 0.5 * dot(ve, so3.matvec(inertia, ve))

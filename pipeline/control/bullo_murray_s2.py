@@ -26,38 +26,31 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry.linalg import dot, outer
 from ..geometry.so3 import hat
 from .agat import AgatGains
 from .error_maps import ErrorMap
 from .navigation import LinearNavigation
 
 
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", a, b)
-
-
-def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[..., :, None] * b[..., None, :]
-
-
 def transport(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
     """T(γ, γ_r): the rotation about γ_r × γ carrying γ_r to γ, shape ``(..., 3, 3)``. Non-finite at γ = −γ_r."""
     k = np.cross(qr, q)
-    c = _dot(qr, q)
+    c = dot(qr, q)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return c[..., None, None] * np.eye(3) + hat(k) + _outer(k, k) / (1.0 + c)[..., None, None]
+        return c[..., None, None] * np.eye(3) + hat(k) + outer(k, k) / (1.0 + c)[..., None, None]
 
 
 def transport_rate(q: np.ndarray, v: np.ndarray, qr: np.ndarray, vr: np.ndarray) -> np.ndarray:
     """Ṫ = d/dt T(γ(t), γ_r(t)) along (γ̇, γ̇_r), shape ``(..., 3, 3)`` (derivative of the Rodrigues form)."""
     k = np.cross(qr, q)
     kd = np.cross(vr, q) + np.cross(qr, v)
-    c = _dot(qr, q)
-    cd = _dot(vr, q) + _dot(qr, v)
+    c = dot(qr, q)
+    cd = dot(vr, q) + dot(qr, v)
     with np.errstate(divide="ignore", invalid="ignore"):
         opc = (1.0 + c)[..., None, None]
-        return (cd[..., None, None] * np.eye(3) + hat(kd) + (_outer(kd, k) + _outer(k, kd)) / opc
-                - cd[..., None, None] * _outer(k, k) / opc**2)
+        return (cd[..., None, None] * np.eye(3) + hat(kd) + (outer(kd, k) + outer(k, kd)) / opc
+                - cd[..., None, None] * outer(k, k) / opc**2)
 
 
 def tracking_function(errmap: ErrorMap, nav: LinearNavigation, q: np.ndarray, qr: np.ndarray) -> np.ndarray:
@@ -95,4 +88,4 @@ def control(gains: AgatGains, manifold, errmap: ErrorMap, nav: LinearNavigation,
 def lyapunov(gains: AgatGains, errmap: ErrorMap, nav: LinearNavigation, q, v, qr, vr) -> np.ndarray:
     """W = K_p (Ψ − Ψ_min) + ½|ė|², non-increasing along the closed loop (Ẇ = F_diss|ė|²), shape ``(...)``."""
     e = velocity_error(q, v, qr, vr)
-    return gains.kp * tracking_function(errmap, nav, q, qr) + 0.5 * _dot(e, e)
+    return gains.kp * tracking_function(errmap, nav, q, qr) + 0.5 * dot(e, e)

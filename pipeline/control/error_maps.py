@@ -18,6 +18,8 @@ from typing import Callable
 
 import numpy as np
 
+from ..geometry.linalg import dot, outer
+
 Array = np.ndarray
 
 
@@ -52,7 +54,7 @@ class ErrorMap:
 # --------------------------------------------------------------------------------------------------------------------
 
 def _c_s(q1: Array, q2: Array) -> tuple[Array, Array]:
-    c = np.einsum("...i,...i->...", q1, q2)
+    c = dot(q1, q2)
     s = np.sqrt(np.maximum(1.0 - c * c, 0.0))
     return c, s
 
@@ -83,7 +85,7 @@ def _s2_factory(sign: float) -> ErrorMap:
         # ∂²(σ s)/∂qa² = σ s''(c) qb qbᵀ with s'' = −1/s³; the third component −c is linear in qa.
         c, s = _c_s(qa, qb)
         with np.errstate(divide="ignore", invalid="ignore"):
-            first = (-sign / s**3)[..., None, None] * (qb[..., :, None] * qb[..., None, :])
+            first = (-sign / s**3)[..., None, None] * outer(qb, qb)
         zero = np.zeros_like(first)
         return np.stack([first, zero, zero], axis=-3)
 
@@ -104,7 +106,7 @@ def _s2_factory(sign: float) -> ErrorMap:
         c, s = _c_s(q1, q2)
         eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
         with np.errstate(divide="ignore", invalid="ignore"):
-            first = -sign * ((q1[..., :, None] * q2[..., None, :]) + (c * s * s)[..., None, None] * eye) / (
+            first = -sign * (outer(q1, q2) + (c * s * s)[..., None, None] * eye) / (
                 s**3
             )[..., None, None]
         return np.stack([first, np.zeros_like(first), -eye], axis=-3)
@@ -147,11 +149,11 @@ def s2_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
         d1E = np.stack([(c / np.sqrt(1.0 - c))[..., None] * q2, zeros3, -q2], axis=-2)
         d2E = np.stack([(c / s)[..., None] * q1, zeros3, -q1], axis=-2)
         s3 = (s**3)[..., None, None]
-        d1d1E = np.stack([(q2[..., :, None] * q2[..., None, :]) / s3, zeros33, zeros33], axis=-3)
-        mixed_21 = (q1[..., :, None] * q2[..., None, :] - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
+        d1d1E = np.stack([outer(q2, q2) / s3, zeros33, zeros33], axis=-3)
+        mixed_21 = (outer(q1, q2) - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
         d2d1E = np.stack([mixed_21, zeros33, -eye], axis=-3)
-        d2d2E = np.stack([(q1[..., :, None] * q1[..., None, :]) / s3, zeros33, zeros33], axis=-3)
-        mixed_12 = (q2[..., :, None] * q1[..., None, :] - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
+        d2d2E = np.stack([outer(q1, q1) / s3, zeros33, zeros33], axis=-3)
+        mixed_12 = (outer(q2, q1) - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
         d1d2E = np.stack([mixed_12, zeros33, -eye], axis=-3)
     return {"d1E": d1E, "d2E": d2E, "d1d1E": d1d1E, "d2d1E": d2d1E, "d2d2E": d2d2E, "d1d2E": d1d2E}
 
@@ -178,10 +180,6 @@ def s2_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
 #                                                                            (twot rows 3; α is not defined in print)
 # See ERRATA.md (Lissajous) and tests/control/test_error_maps_lissajous.py.
 # --------------------------------------------------------------------------------------------------------------------
-
-def _outer(u: Array, w: Array) -> Array:
-    return u[..., :, None] * w[..., None, :]
-
 
 def _liss_scalars(q1: Array, q2: Array):
     """(|q1|, |q2|, E1, β) with β from the cross product (accurate near q1 ∥ q2), each ``(...)``."""
@@ -215,12 +213,12 @@ def _liss_second(E1: Array, beta: Array, dE1_a: Array, dE1_b: Array, ddE1_ab: Ar
     with np.errstate(divide="ignore", invalid="ignore"):
         dbeta_a = (-E1 / beta)[..., None] * dE1_a
         dbeta_b = (-E1 / beta)[..., None] * dE1_b
-        ddbeta = -_outer(dE1_a, dE1_b) / (beta**3)[..., None, None] - (E1 / beta)[..., None, None] * ddE1_ab
+        ddbeta = -outer(dE1_a, dE1_b) / (beta**3)[..., None, None] - (E1 / beta)[..., None, None] * ddE1_ab
     e, b = E1[..., None, None], beta[..., None, None]
-    cross = _outer(dE1_a, dbeta_b) + _outer(dbeta_a, dE1_b)
+    cross = outer(dE1_a, dbeta_b) + outer(dbeta_a, dE1_b)
     alpha = 4 * e**2 - 1
     row2 = 2 * cross + 2 * e * ddbeta + 2 * b * ddE1_ab
-    row3 = 8 * e * cross + alpha * ddbeta + 8 * b * e * ddE1_ab + 8 * b * _outer(dE1_a, dE1_b)
+    row3 = 8 * e * cross + alpha * ddbeta + 8 * b * e * ddE1_ab + 8 * b * outer(dE1_a, dE1_b)
     return np.stack([ddE1_ab, row2, row3], axis=-3)
 
 
@@ -247,16 +245,16 @@ def _liss_ddE1_same(qa: Array, qb: Array) -> Array:
     na, nb, E1, _ = _liss_scalars(qa, qb)
     eye = np.broadcast_to(np.eye(3), qa.shape[:-1] + (3, 3))
     dE1 = liss_dE1(qa, qb)
-    return (_outer(qb, qa) / (na**3 * nb)[..., None, None] - (E1 / na**2)[..., None, None] * eye
-            + (2 * E1 / na**4)[..., None, None] * _outer(qa, qa) - _outer(qa, dE1) / (na**2)[..., None, None])
+    return (outer(qb, qa) / (na**3 * nb)[..., None, None] - (E1 / na**2)[..., None, None] * eye
+            + (2 * E1 / na**4)[..., None, None] * outer(qa, qa) - outer(qa, dE1) / (na**2)[..., None, None])
 
 
 def _liss_d2d1E1(q1: Array, q2: Array) -> Array:
     """∂²E1/∂q2∂q1 [j, k] = −I/(n1n2) + q2⊗q2/(n1n2³) − ∂_2E1⊗q1/n1² (``twot`` d2d1E row 1, corrected)."""
     n1, n2, _, _ = _liss_scalars(q1, q2)
     eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
-    return (-eye / (n1 * n2)[..., None, None] + _outer(q2, q2) / (n1 * n2**3)[..., None, None]
-            - _outer(liss_dE1(q2, q1), q1) / (n1**2)[..., None, None])
+    return (-eye / (n1 * n2)[..., None, None] + outer(q2, q2) / (n1 * n2**3)[..., None, None]
+            - outer(liss_dE1(q2, q1), q1) / (n1**2)[..., None, None])
 
 
 def _liss_d1d1E(q1: Array, q2: Array) -> Array:
@@ -297,8 +295,8 @@ def liss_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
     eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
     s = lambda x: x[..., None, None]  # noqa: E731
     d1E_row1 = -(E1 / (2 * n1**2))[..., None] * q1 - q2 / (n1 * n2)[..., None]
-    d1d1E_row1 = (_outer(q1, q2) / s(2 * n1**3 * n2) - s(E1 / (2 * n1**2)) * eye
-                  + s(E1 / (2 * n1**4)) * _outer(q1, q1) - _outer(liss_dE1(q1, q2), q1) / s(2 * n1**2))
-    d2d1E_row1 = (-eye / s(n1 * n2) + _outer(q2, q2) / s(2 * n2**3 * n1)
-                  - _outer(liss_dE1(q2, q1), q1) / s(2 * n1**2))
+    d1d1E_row1 = (outer(q1, q2) / s(2 * n1**3 * n2) - s(E1 / (2 * n1**2)) * eye
+                  + s(E1 / (2 * n1**4)) * outer(q1, q1) - outer(liss_dE1(q1, q2), q1) / s(2 * n1**2))
+    d2d1E_row1 = (-eye / s(n1 * n2) + outer(q2, q2) / s(2 * n2**3 * n1)
+                  - outer(liss_dE1(q2, q1), q1) / s(2 * n1**2))
     return {"d1E_row1": d1E_row1, "d1d1E_row1": d1d1E_row1, "d2d1E_row1": d2d1E_row1}

@@ -25,7 +25,8 @@ from ..config import ConfigError, RunSpec, choice, vector
 from ..control.agat import AgatGains, agat_control, closed_loop_lyapunov, error_velocity
 from ..control.error_maps import LISSAJOUS_ERROR_MAP
 from ..control.navigation import LinearNavigation
-from ..geometry import lissajous as liss
+from ..geometry import lissajous as liss, sphere
+from ..geometry.linalg import dot
 from ..integrate import ClosedLoop
 from .common import STRICT_TOL, apply_policy, vector_columns
 
@@ -158,7 +159,7 @@ def law_gain(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         E = ERROR_MAP.E(q, qr)
         d1E_t = (ERROR_MAP.d1E(q, qr) @ unit_tangent(q)[..., None])[..., 0]
-        return np.abs(np.einsum("...i,...i->...", unit_tangent(E), d1E_t))
+        return np.abs(dot(unit_tangent(E), d1E_t))
 
 
 def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
@@ -181,14 +182,13 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
     for name, arr in (("gamma", q), ("dgamma", v), ("gamma_ref", qr), ("dgamma_ref", vr), ("ddgamma_ref", ar),
                       ("u", u), ("E", E), ("Edot", Edot)):
         cols.update(vector_columns(name, arr))
-    n = np.linalg.norm(q, axis=-1) * np.linalg.norm(qr, axis=-1)
     cols.update(
         error=tracking_error(q, qr),
         u_norm=np.linalg.norm(u, axis=-1),
         lyapunov=closed_loop_lyapunov(gains(spec), NAVIGATION, E, Edot),
         drift=drift,
         gain=law_gain(q, qr),
-        theta=np.arctan2(np.linalg.norm(np.cross(q, qr), axis=-1) / n, np.einsum("...i,...i->...", q, qr) / n),
+        theta=sphere.great_circle_angle(q, qr),  # angle between the position vectors (E depends on γ via θ)
         gamma_param=liss.parameter(q),
     )
     return cols

@@ -240,9 +240,7 @@ def figures(run_id: str, meta: dict, traj) -> dict:
     from .. import plotting
 
     ctrl = run_id.split("-", 1)[1]
-    return {"error_effort": plotting.error_effort_figure(
-        {LAW_LABELS.get(ctrl, ctrl): (traj["t"].to_numpy(), traj["error"].to_numpy(), traj["u_norm"].to_numpy(),
-                                      meta["status"], meta["t_end"])})}
+    return {"error_effort": plotting.error_effort_figure({LAW_LABELS.get(ctrl, ctrl): plotting.series(meta, traj)})}
 
 
 def entries_figure(series: dict, entries=((1, 1), (1, 2))):
@@ -299,6 +297,5 @@ def group_figures(runs: dict) -> dict:
         out[f"{exp}_entries"] = entries_figure(series)
         out[f"{exp}_effort"] = effort_figure(series)
         out[f"{exp}_compare"] = plotting.error_effort_figure(
-            {lab: (tr["t"].to_numpy(), tr["error"].to_numpy(), tr["u_norm"].to_numpy(), m["status"], m["t_end"])
-             for lab, (m, tr) in series.items()})
+            {lab: plotting.series(m, tr) for lab, (m, tr) in series.items()})
     return out

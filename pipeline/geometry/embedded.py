@@ -23,6 +23,8 @@ from typing import Callable
 
 import numpy as np
 
+from .linalg import dot
+
 Array = np.ndarray
 
 
@@ -118,7 +120,7 @@ class EmbeddedManifold:
 
 # ------------------------------------------------------------------------------------------------------ S² --
 def _sphere_h(q: Array) -> Array:
-    return (np.einsum("...i,...i->...", q, q) - 1.0)[..., None]
+    return (dot(q, q) - 1.0)[..., None]
 
 
 def _sphere_Dh(q: Array) -> Array:

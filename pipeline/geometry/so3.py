@@ -16,14 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .linalg import dot
+
 SMALL_ANGLE = 1e-4
 """Below this angle exp/log use Taylor series of sin θ/θ, (1 − cos θ)/θ², θ/sin θ."""
 NEAR_PI = 1e-2
 """Within this of π, log takes the axis from the symmetric part of R (the skew part vanishes at π)."""
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", a, b)
 
 
 def hat(w: np.ndarray) -> np.ndarray:
@@ -54,7 +52,7 @@ def exp(w: np.ndarray) -> np.ndarray:
 
     Series for θ < SMALL_ANGLE (error O(θ⁶) relative)."""
     w = np.asarray(w, dtype=float)
-    th2 = _dot(w, w)
+    th2 = dot(w, w)
     th = np.sqrt(th2)
     small = th < SMALL_ANGLE
     ths = np.where(small, 1.0, th)
@@ -101,7 +99,7 @@ def log(R: np.ndarray) -> np.ndarray:
         kj = np.sqrt(np.maximum(np.take_along_axis(diag, j[..., None], axis=-1), 1e-300))
         k = col / kj
         k = k / np.linalg.norm(k, axis=-1, keepdims=True)
-        sgn = np.where(_dot(k, v) < 0, -1.0, 1.0)
+        sgn = np.where(dot(k, v) < 0, -1.0, 1.0)
         w_pi = (sgn * th)[..., None] * k
         w = np.where(near_pi[..., None], w_pi, w)
     return w

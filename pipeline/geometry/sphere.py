@@ -8,11 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .linalg import dot, outer
+
 DIM_AMBIENT = 3
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", a, b)
 
 
 def tangent_projector(q: np.ndarray) -> np.ndarray:
@@ -22,12 +20,12 @@ def tangent_projector(q: np.ndarray) -> np.ndarray:
     drifted q (so a projected control never has a normal component).
     """
     q = np.asarray(q, dtype=float)
-    return np.eye(3) - q[..., :, None] * q[..., None, :] / _dot(q, q)[..., None, None]
+    return np.eye(3) - outer(q, q) / dot(q, q)[..., None, None]
 
 
 def project_tangent(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """P_{D_q} v = v − ⟨q, v⟩ q/|q|² (eq. ``125``). Shapes ``(..., 3)``."""
-    return v - (_dot(q, v) / _dot(q, q))[..., None] * q
+    return v - (dot(q, v) / dot(q, q))[..., None] * q
 
 
 def constraint_acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -35,7 +33,7 @@ def constraint_acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 
     It is the Lagrange-multiplier term of ``geod1``/``geod2`` for h(q) = |q|² − 1 (the term that keeps ḧ = 0).
     """
-    return -_dot(v, v)[..., None] * q
+    return -dot(v, v)[..., None] * q
 
 
 def project_point(q: np.ndarray) -> np.ndarray:
@@ -52,12 +50,12 @@ def project_state(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 def drift(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Distance from TS²: (| |q| − 1 |, |⟨q, v⟩|). Shapes ``(...)``."""
-    return np.abs(np.linalg.norm(q, axis=-1) - 1.0), np.abs(_dot(q, v))
+    return np.abs(np.linalg.norm(q, axis=-1) - 1.0), np.abs(dot(q, v))
 
 
 def great_circle_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Intrinsic distance on S²: atan2(|a × b|, ⟨a, b⟩) ∈ [0, π], accurate near 0 and π. Shape ``(...)``."""
-    return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), _dot(a, b))
+    return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), dot(a, b))
 
 
 def exp(q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -82,7 +80,7 @@ class Sphere:
     @staticmethod
     def constraint_residual(q: np.ndarray) -> np.ndarray:
         """h(q) = |q|² − 1, shape ``(..., 1)``."""
-        return (_dot(q, q) - 1.0)[..., None]
+        return (dot(q, q) - 1.0)[..., None]
 
 
 SPHERE = Sphere()
