@@ -23,7 +23,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -m pytest tests/benchmarks --benchmark-only --benchmark-enable -p no:cacheprovider \
 		--benchmark-json=.benchmarks/last.json
-	@$(BIN)/python -m pipeline.bench_report .benchmarks/last.json
+	@$(BIN)/python -m pipeline.stages.bench_report .benchmarks/last.json
 
 clean:
 	rm -rf $(VENV)

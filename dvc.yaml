@@ -1,5 +1,5 @@
 # The paper's experiments as DVC stages. `dvc repro` (or `make reproduce`) reruns only what changed.
-# The list of runs lives in conf/pipeline.yaml; each run is `python -m pipeline.simulate experiment=… controller=…`.
+# The list of runs lives in conf/pipeline.yaml; each run is `python -m pipeline.stages.simulate experiment=… controller=…`.
 vars:
   - conf/pipeline.yaml
 
@@ -7,11 +7,12 @@ stages:
   simulate:
     foreach: ${runs}
     do:
-      cmd: python -m pipeline.simulate experiment=${item.experiment} controller=${item.controller} progress=false
+      cmd: python -m pipeline.stages.simulate experiment=${item.experiment} controller=${item.controller} progress=false
       deps:
-        - pipeline/simulate.py
-        - pipeline/integrate.py
-        - pipeline/config.py
+        - pipeline/stages/simulate.py
+        - pipeline/stages/config.py
+        - pipeline/spec.py
+        - pipeline/sim
         - pipeline/families
         - pipeline/geometry
         - pipeline/control
@@ -24,11 +25,11 @@ stages:
         - results/runs/${key}
 
   metrics:
-    cmd: python -m pipeline.metrics
+    cmd: python -m pipeline.stages.metrics
     deps:
-      - pipeline/metrics.py
-      - pipeline/analysis.py
-      - pipeline/tables.py
+      - pipeline/stages/metrics.py
+      - pipeline/analysis/run_metrics.py
+      - pipeline/plots/tables.py
       - conf/pipeline.yaml
       - results/runs
     metrics:
@@ -41,11 +42,10 @@ stages:
           cache: false
 
   figures:
-    cmd: python -m pipeline.figures
+    cmd: python -m pipeline.stages.figures
     deps:
-      - pipeline/figures.py
-      - pipeline/plotting.py
-      - pipeline/families
+      - pipeline/stages/figures.py
+      - pipeline/plots
       - conf/pipeline.yaml
       - results/runs
     outs:
@@ -56,17 +56,16 @@ stages:
   sweep:
     foreach: ${sweeps}
     do:
-      cmd: python -m pipeline.sweep sweep=${key} ${item.args} progress=false
+      cmd: python -m pipeline.stages.sweep sweep=${key} ${item.args} progress=false
       deps:
-        - pipeline/sweep.py
-        - pipeline/batch.py
-        - pipeline/basin.py
-        - pipeline/sampling.py
-        - pipeline/config.py
+        - pipeline/stages/sweep.py
+        - pipeline/stages/config.py
+        - pipeline/spec.py
+        - pipeline/sim
+        - pipeline/analysis/basin.py
         - pipeline/families
         - pipeline/geometry
         - pipeline/control
-        - pipeline/rigid_body.py
         - conf/study.yaml
         - conf/sweep/${key}.yaml
         - conf/experiment
@@ -81,10 +80,10 @@ stages:
   sweep_figures:
     foreach: ${sweeps}
     do:
-      cmd: python -m pipeline.sweep_figures --sweep results/sweeps/${key} --out results/sweeps/${key}/figures
+      cmd: python -m pipeline.stages.sweep_figures --sweep results/sweeps/${key} --out results/sweeps/${key}/figures
       deps:
-        - pipeline/sweep_figures.py
-        - pipeline/plotting.py
+        - pipeline/stages/sweep_figures.py
+        - pipeline/plots
         - results/sweeps/${key}/outcomes.parquet
         - results/sweeps/${key}/summary.json
       outs:
@@ -92,9 +91,9 @@ stages:
             cache: false
 
   report:
-    cmd: python -m pipeline.report
+    cmd: python -m pipeline.stages.report
     deps:
-      - pipeline/report.py
+      - pipeline/stages/report.py
       - results/metrics.json
       - results/tables
       - figures

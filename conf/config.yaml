@@ -1,5 +1,5 @@
 # agat: the composed run config. Pick parts with experiment=…, controller=…, solver=…; override any key on the
-# command line (controller.kp=2). The schema (types of every key) is pipeline/config.py:RunConfig.
+# command line (controller.kp=2). The schema (types of every key) is pipeline/stages/config.py:RunConfig.
 defaults:
   - base_config
   - _self_

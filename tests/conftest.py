@@ -5,13 +5,13 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import numpy as np
 import pytest
 from hypothesis import settings
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
-from pipeline.config import run_spec, to_plain
+from pipeline import families
+from pipeline.stages.config import run_spec, to_plain
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -35,18 +35,10 @@ def spec_for(*overrides: str):
     return run_spec(compose_plain(list(overrides)))
 
 
-@pytest.fixture
-def compose_spec():
-    return spec_for
-
-
 def simulate_in_memory(overrides: list[str]):
-    """(spec, loop, result, u, columns) of one run, nothing written."""
-    from .helpers import run_in_memory
-
-    spec = spec_for(*overrides)
-    res, u, cols, loop = run_in_memory(spec)
-    return spec, loop, res, u, cols
+    """(spec, loop, result, u, columns) of one run, nothing written (``pipeline.families.run``)."""
+    run = families.run(spec_for(*overrides))
+    return run.spec, run.loop, run.result, run.u, run.columns
 
 
 _CACHE: dict = {}
@@ -63,11 +55,6 @@ def so3_run():
         return _CACHE[key]
 
     return get
-
-
-@pytest.fixture
-def rng():
-    return np.random.default_rng(20240611)
 
 
 @pytest.fixture

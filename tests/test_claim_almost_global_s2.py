@@ -2,11 +2,11 @@
 
 Verdict recorded here: the Theorem-1 law (agat_exact) breaks down (|u| reaches u_max) from the paper's first state
 (and, in results/metrics.json, from the second at t ≈ 6.44 s), while the Bullo–Murray PD+FF law of Remark 4
-converges from both. The basin study (pipeline.sweep) measures the fractions over sampled initial states.
+converges from both. The basin study (pipeline.stages.sweep) measures the fractions over sampled initial states.
 """
 import pytest
 
-from pipeline.batch import BatchSettings, outcome_names, simulate_batch
+from pipeline.sim.batch import BatchSettings, outcome_names, simulate_batch
 from pipeline.families import s2
 
 

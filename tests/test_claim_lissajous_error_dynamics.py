@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from pipeline.config import run_spec, to_plain
+from pipeline.stages.config import run_spec, to_plain
 from pipeline.control.agat import error_acceleration, error_velocity
 from pipeline.families import lissajous as fam
-from pipeline.integrate import simulate
+from pipeline.sim.integrate import simulate
 
 CONF = str(Path(__file__).resolve().parents[1] / "conf")
 

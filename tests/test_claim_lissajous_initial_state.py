@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from pipeline.config import ConfigError, run_spec, to_plain
+from pipeline.spec import ConfigError
+from pipeline.stages.config import run_spec, to_plain
 from pipeline.families import lissajous as fam
 from pipeline.families.common import InitialStateWarning
 from pipeline.geometry import lissajous as liss

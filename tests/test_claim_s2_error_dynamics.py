@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from pipeline import families
 from pipeline.control.agat import error_acceleration
 from pipeline.control.error_maps import S2_ERROR_MAP as EM
 from pipeline.control.navigation import HEIGHT_Z
@@ -19,7 +20,6 @@ from pipeline.families import s2
 from pipeline.geometry import sphere
 
 from .conftest import spec_for
-from .helpers import run_in_memory
 
 CASES = {  # (experiment, horizon checked): run 1 breaks down at t ≈ 0.39 s, run 2 is checked over its first 4 s
     "s2_run1": 0.35,
@@ -31,7 +31,8 @@ CASES = {  # (experiment, horizon checked): run 1 breaks down at t ≈ 0.39 s, r
 def exact_run(request):
     exp = request.param
     spec = spec_for(f"experiment={exp}", "controller=agat_exact", f"horizon={CASES[exp]}")
-    return spec, *run_in_memory(spec)
+    run = families.run(spec)
+    return spec, run.result, run.u, run.columns, run.loop
 
 
 def test_designed_error_dynamics_hold_along_the_run(exact_run):

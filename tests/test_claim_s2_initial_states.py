@@ -5,7 +5,7 @@
 import numpy as np
 import pytest
 
-from pipeline.config import ConfigError
+from pipeline.spec import ConfigError
 from pipeline.families import s2
 from pipeline.families.common import InitialStateWarning
 

@@ -8,8 +8,9 @@ just before t*.
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from pipeline import families
+
 from .conftest import spec_for
-from .helpers import run_in_memory
 
 
 def test_run1_exact_breaks_down_where_the_scalar_error_pendulum_reaches_pi():
@@ -22,7 +23,8 @@ def test_run1_exact_breaks_down_where_the_scalar_error_pendulum_reaches_pi():
     sol = solve_ivp(lambda t, y: [y[1], -kp * np.sin(y[0]) + f * y[1]], (0, 5), [theta0, theta_dot0],
                     events=hit_pi, rtol=1e-12, atol=1e-12)
     t_star = sol.t_events[0][0]
-    res, u, cols, _ = run_in_memory(spec)
+    run = families.run(spec)
+    res, u, cols = run.result, run.u, run.columns
     assert res.status == "breakdown"
     assert t_star - 0.02 < res.t_end <= t_star
     assert cols["error"][-1] > np.pi - 0.05

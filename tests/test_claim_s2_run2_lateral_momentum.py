@@ -9,15 +9,16 @@ L constant to 5 % over the last second (the small-angle picture), |u|·θ³/L² 
 """
 import numpy as np
 
+from pipeline import families
 from pipeline.families import s2
 
 from .conftest import spec_for
-from .helpers import run_in_memory
 
 
 def test_lateral_relative_angular_momentum_is_conserved_and_forces_breakdown():
     spec = spec_for("experiment=s2_run2", "controller=agat_exact", "controller.u_max=1e4")
-    res, u, cols, _ = run_in_memory(spec)
+    run = families.run(spec)
+    res, u, cols = run.result, run.u, run.columns
     assert res.status == "breakdown"
     q, v, qr, vr = s2.split(res.x)
     theta = cols["error"]

@@ -10,7 +10,7 @@ import pytest
 from pipeline.control.agat_lie import dpsi
 from pipeline.families import so3 as fam
 from pipeline.geometry import so3
-from pipeline.rigid_body import angular_acceleration
+from pipeline.geometry.rigid_body import angular_acceleration
 
 EXPERIMENTS = ("so3_ic1", "so3_ic2")
 LYAP_TOL = 1e-9
@@ -24,7 +24,7 @@ def errdynlie_residual(spec, x, u):
     R̈ = R(Ω̂² + Ω̂̇) and Ω̇ from the rigid-body equation with the recorded u (no finite differences, no law)."""
     R, w, Rr, vr = fam.split(x)
     I, Id = spec.inertia.array, np.asarray(spec.experiment.ref_inertia)
-    g = fam.gains(spec)
+    g = spec.gains
     dw, dvr = angular_acceleration(I, w, u), angular_acceleration(Id, vr)
     W, Wr = so3.hat(w), so3.hat(vr)
     dR, dRr = R @ W, Rr @ Wr

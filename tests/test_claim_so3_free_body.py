@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.rigid_body import energy, momentum_norm
+from pipeline.geometry.rigid_body import energy, momentum_norm
 
 I_REF = np.diag([1.0, 1.2, 2.0])
 
@@ -27,7 +27,7 @@ def test_free_body_with_the_system_inertia(so3_run):
     from dataclasses import replace
 
     from pipeline.families import so3 as fam
-    from pipeline.integrate import simulate
+    from pipeline.sim.integrate import simulate
 
     spec, _, _, _, _ = so3_run("so3_ic1", "agat_lie")
     loop = fam.build(spec)
@@ -45,7 +45,7 @@ def test_free_body_with_the_system_inertia(so3_run):
 def _free_rhs(spec, x):
     from pipeline.families import so3 as fam
     from pipeline.geometry import so3
-    from pipeline.rigid_body import angular_acceleration
+    from pipeline.geometry.rigid_body import angular_acceleration
 
     R, w, Rr, vr = fam.split(x)
     I, Id = spec.inertia.array, np.asarray(spec.experiment.ref_inertia)

@@ -175,3 +175,30 @@ def agat_control(
 def closed_loop_lyapunov(gains: AgatGains, nav: LinearNavigation, E: np.ndarray, Edot: np.ndarray) -> np.ndarray:
     """E_cl = K_p ψ(E) + ½ |Ė|² (proof of Lemma ``lem1``), shape ``(...)``."""
     return gains.kp * nav.value(E) + 0.5 * dot(Edot, Edot)
+
+
+@dataclass(frozen=True)
+class Agat:
+    """Theorem 1's law (``thm11``, variant ``exact`` or ``printed``) on an embedded manifold, as a frozen callable:
+    ``law(q, v, qr, vr, ar)`` → u ∈ T_γM ``(..., m)``; ``law.lyapunov(q, v, qr, vr)`` → E_cl ``(...)``."""
+
+    manifold: object  # a pipeline.geometry.Manifold
+    errmap: ErrorMap
+    nav: LinearNavigation
+    gains: AgatGains
+    variant: str = "exact"
+
+    def __call__(self, q, v, qr, vr, ar) -> np.ndarray:
+        return agat_control(self.variant, self.gains, self.manifold, self.errmap, self.nav, q, v, qr, vr, ar)
+
+    def error(self, q, qr) -> np.ndarray:
+        """E(γ, γ_r), ``(..., m)``."""
+        return self.errmap.E(q, qr)
+
+    def error_velocity(self, q, v, qr, vr) -> np.ndarray:
+        """Ė (eq. ``eq:73``), ``(..., m)``."""
+        return error_velocity(self.errmap, q, v, qr, vr)
+
+    def lyapunov(self, q, v, qr, vr) -> np.ndarray:
+        """E_cl = K_p ψ(E) + ½|Ė|² (Lemma ``lem1``), shape ``(...)``."""
+        return closed_loop_lyapunov(self.gains, self.nav, self.errmap.E(q, qr), error_velocity(self.errmap, q, v, qr, vr))

@@ -60,7 +60,7 @@ import numpy as np
 
 from ..geometry import so3
 from ..geometry.linalg import dot
-from ..rigid_body import gyroscopic
+from ..geometry.rigid_body import gyroscopic
 
 
 @dataclass(frozen=True)
@@ -123,3 +123,18 @@ def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np
     E = error_map(R, R_ref)
     eta = error_velocity(R, omega, v_ref)
     return gains.kp * psi(gains.P, E) + 0.5 * dot(eta, so3.matvec(inertia, eta))
+
+
+@dataclass(frozen=True)
+class AgatLie:
+    """Theorem 2's law ``thm2eqn`` as a frozen callable: ``law(R, Ω, R_r, v_r, v̇_r)`` → u = 𝕀⁻¹τ ``(..., 3)``."""
+
+    gains: LieGains
+    inertia: np.ndarray  # (3, 3)
+
+    def __call__(self, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
+        return agat_lie_control(self.gains, self.inertia, R, omega, R_ref, v_ref, dv_ref)
+
+    def lyapunov(self, R, omega, R_ref, v_ref) -> np.ndarray:
+        """V = K_p ψ(E) + ½⟨η, 𝕀η⟩ (Lemma ``lem1``), shape ``(...)``."""
+        return lyapunov(self.gains, self.inertia, R, omega, R_ref, v_ref)

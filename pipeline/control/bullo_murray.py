@@ -35,6 +35,8 @@ Shapes: R, R_r ``(..., 3, 3)``; Ω, v_r, v̇_r ``(..., 3)``; inertia ``(3, 3)``.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..geometry import so3
@@ -42,7 +44,7 @@ from ..geometry.linalg import dot
 from .agat_lie import LieGains, dpsi, psi
 
 
-def tracking_error(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:
+def configuration_error(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:
     """e = g_r⁻¹ g = R_rᵀ R (the argument of Ψ in ``132``), ``(..., 3, 3)``."""
     return so3.transpose(R_ref) @ R
 
@@ -60,7 +62,7 @@ def velocity_error(R, omega, R_ref, v_ref) -> np.ndarray:
 def bullo_murray_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
     """Eq. ``132`` as corrected above ("(132)" in the module docstring): u = 𝕀⁻¹τ, ``(..., 3)``."""
     I = np.asarray(inertia, dtype=float)
-    e = tracking_error(R, R_ref)
+    e = configuration_error(R, R_ref)
     zeta = transported_reference(R, R_ref, v_ref)
     ve = omega - zeta
     pd = so3.matvec(np.linalg.inv(I), -gains.kp * dpsi(gains.P, e) + so3.matvec(gains.f_diss, ve))
@@ -71,4 +73,19 @@ def bullo_murray_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, 
 def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩ (Bullo–Murray's error energy), shape ``(...)``."""
     ve = velocity_error(R, omega, R_ref, v_ref)
-    return gains.kp * psi(gains.P, tracking_error(R, R_ref)) + 0.5 * dot(ve, so3.matvec(inertia, ve))
+    return gains.kp * psi(gains.P, configuration_error(R, R_ref)) + 0.5 * dot(ve, so3.matvec(inertia, ve))
+
+
+@dataclass(frozen=True)
+class BulloMurray:
+    """Eq. ``132`` (corrected) as a frozen callable: ``law(R, Ω, R_r, v_r, v̇_r)`` → u = 𝕀⁻¹τ ``(..., 3)``."""
+
+    gains: LieGains
+    inertia: np.ndarray  # (3, 3)
+
+    def __call__(self, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
+        return bullo_murray_control(self.gains, self.inertia, R, omega, R_ref, v_ref, dv_ref)
+
+    def lyapunov(self, R, omega, R_ref, v_ref) -> np.ndarray:
+        """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩, shape ``(...)``."""
+        return lyapunov(self.gains, self.inertia, R, omega, R_ref, v_ref)

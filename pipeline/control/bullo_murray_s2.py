@@ -24,6 +24,8 @@ Shapes: points and vectors ``(..., 3)``, matrices ``(..., 3, 3)``; every functio
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..geometry.linalg import dot, outer
@@ -89,3 +91,20 @@ def lyapunov(gains: AgatGains, errmap: ErrorMap, nav: LinearNavigation, q, v, qr
     """W = K_p (Ψ − Ψ_min) + ½|ė|², non-increasing along the closed loop (Ẇ = F_diss|ė|²), shape ``(...)``."""
     e = velocity_error(q, v, qr, vr)
     return gains.kp * tracking_function(errmap, nav, q, qr) + 0.5 * dot(e, e)
+
+
+@dataclass(frozen=True)
+class BulloMurrayS2:
+    """Remark 4's law on S² as a frozen callable: ``law(q, v, qr, vr, ar)`` → u ∈ T_γS² ``(..., 3)``;
+    ``law.lyapunov(q, v, qr, vr)`` → W ``(...)``."""
+
+    manifold: object  # a pipeline.geometry.Manifold (S²)
+    errmap: ErrorMap
+    nav: LinearNavigation
+    gains: AgatGains
+
+    def __call__(self, q, v, qr, vr, ar) -> np.ndarray:
+        return control(self.gains, self.manifold, self.errmap, self.nav, q, v, qr, vr, ar)
+
+    def lyapunov(self, q, v, qr, vr) -> np.ndarray:
+        return lyapunov(self.gains, self.errmap, self.nav, q, v, qr, vr)

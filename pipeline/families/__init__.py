@@ -1,23 +1,89 @@
-"""Experiment families: one module per manifold, each wiring geometry + control + dynamics into a closed loop.
+"""Experiment families: one module per manifold, each wiring geometry + control law + dynamics into a closed loop.
 
-A family module provides:
-  LAWS                          the controller laws defined on it
-  parse_experiment(node)        the ``experiment`` config node → the family's frozen experiment dataclass
-  initial_state(spec)           (x0, corrections) under ``initial_state_policy``
-  build(spec)                   → ``ClosedLoop``
-  observables(spec, t, x, u, drift) → columns of trajectory.parquet; always ``t``, ``error``, ``u_norm``, ``drift``,
-                                  ``lyapunov`` plus the family's own
-  FIGURES                       the figure makers (see ``pipeline.figures``)
-and, for basin studies (``pipeline.sweep``; S² and SO(3)):
-  vector_field(spec)            (t, x) ↦ (ẋ, u), broadcasting over a leading batch axis — the one copy of the
-                                  closed-loop math, used by ``build`` and ``batch_system`` alike
-  batch_system(spec)            → ``pipeline.batch.BatchSystem``
-  basin_initial_states(spec, seed, n, velocity_std) → (x0 ``(n, d)``, descriptive columns)
+May import: ``pipeline.sim``, ``pipeline.control``, ``pipeline.geometry``, ``pipeline.spec``. No figures (those are in
+``pipeline.plots``), no files, no Hydra.
+
+Every family module implements the ``Family`` protocol in full (``tests/families/test_protocol.py`` checks it):
+``LAWS``, ``parse_experiment``, ``parse_inertia``, ``parse_gains``, ``initial_state``, ``vector_field``, ``build``,
+``observables``, ``batch_system``, ``basin_initial_states``. ``run(spec)`` simulates one spec in memory (the single
+"run this spec" helper of the simulate stage and the tests).
 """
 from __future__ import annotations
 
+import warnings
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..control.agat import VARIANTS
+from ..sim.batch import BatchSystem
+from ..sim.integrate import ClosedLoop, SimResult, simulate
+from ..spec import ControllerSpec, RunSpec
 from . import lissajous, s2, so3
 
-FAMILIES = {"s2": s2, "lissajous": lissajous, "so3": so3}
+
+@runtime_checkable
+class Family(Protocol):
+    """What the stages and the simulators need from an experiment family (a module)."""
+
+    LAWS: tuple[str, ...]
+
+    def parse_experiment(self, node: Mapping) -> Any:
+        """The ``experiment`` config node → the family's frozen experiment dataclass (``ConfigError`` naming the key)."""
+
+    def parse_inertia(self, node: Any) -> Any:
+        """The ``inertia`` config node → the family's inertia (None where the family has none)."""
+
+    def parse_gains(self, controller: ControllerSpec) -> Any:
+        """The controller's gains, checked for this family (e.g. a scalar F_diss on S² and L, a diagonal on SO(3))."""
+
+    def initial_state(self, spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
+        """(x0, corrections) under ``initial_state_policy``."""
+
+    def vector_field(self, spec: RunSpec) -> Callable:
+        """(t, x) ↦ (ẋ, u), broadcasting over a leading batch axis: the one copy of the closed-loop math."""
+
+    def build(self, spec: RunSpec) -> ClosedLoop:
+        """The closed loop as the single-run integrator sees it."""
+
+    def observables(self, spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drift: np.ndarray) -> dict:
+        """Columns of trajectory.parquet: always ``t``, ``error``, ``u_norm``, ``drift``, ``lyapunov`` + the family's."""
+
+    def batch_system(self, spec: RunSpec) -> BatchSystem:
+        """The same closed loop for the batch integrator."""
+
+    def basin_initial_states(self, spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
+        """(x0 ``(n, d)``, descriptive columns) sampled for a basin study."""
+
+
+FAMILIES: dict[str, Family] = {"s2": s2, "lissajous": lissajous, "so3": so3}
 
 LAWS = sorted({law for fam in FAMILIES.values() for law in fam.LAWS})
+
+
+@dataclass(frozen=True)
+class Run:
+    """One simulated spec, in memory: the closed loop, its result, u on the output grid and the trajectory columns."""
+
+    spec: RunSpec
+    corrections: list
+    warnings: tuple[str, ...]
+    loop: ClosedLoop
+    result: SimResult
+    u: np.ndarray
+    columns: dict
+
+
+def run(spec: RunSpec, progress: bool = False) -> Run:
+    """Simulate ``spec`` in memory: initial state under its policy, closed loop, integration, observables."""
+    family = FAMILIES[spec.family]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        x0, corrections = family.initial_state(spec)
+    loop = family.build(spec)
+    result = simulate(loop, x0, spec.horizon, spec.output_dt, spec.solver, spec.controller.u_max,
+                      progress=progress, label=spec.run_id)
+    u = np.asarray(loop.control(result.t, result.x))
+    columns = family.observables(spec, result.t, result.x, u, result.drift)
+    return Run(spec, corrections, tuple(str(w.message) for w in caught), loop, result, u, columns)

@@ -5,7 +5,7 @@ import warnings
 
 import numpy as np
 
-from ..config import ConfigError
+from ..spec import ConfigError
 
 STRICT_TOL = 1e-9
 """Under ``initial_state_policy=strict`` a state farther than this from the manifold / tangent space is refused."""

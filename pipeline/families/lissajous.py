@@ -21,13 +21,15 @@ from typing import Mapping
 
 import numpy as np
 
-from ..config import ConfigError, RunSpec, choice, vector
-from ..control.agat import AgatGains, agat_control, closed_loop_lyapunov, error_velocity
+from ..control.agat import Agat, AgatGains, closed_loop_lyapunov, error_velocity
 from ..control.error_maps import LISSAJOUS_ERROR_MAP
 from ..control.navigation import LinearNavigation
 from ..geometry import lissajous as liss, sphere
 from ..geometry.linalg import dot
-from ..integrate import ClosedLoop
+from ..sim.batch import BatchSystem
+from ..sim.integrate import ClosedLoop
+from ..sim.sampling import lissajous_initial_states
+from ..spec import ConfigError, ControllerSpec, RunSpec, choice, scalar_gain, vector
 from .common import STRICT_TOL, apply_policy, vector_columns
 
 LAWS = ("agat",)
@@ -124,26 +126,59 @@ def initial_state(spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
 
 
 # -------------------------------------------------------------------------------------------- closed loop --
-def gains(spec: RunSpec) -> AgatGains:
-    return AgatGains(kp=spec.controller.kp, f_diss=float(spec.controller.f_diss))
+def parse_inertia(node) -> None:
+    """L has no inertia parameter (``Family`` protocol)."""
+    return None
+
+
+def parse_gains(controller: ControllerSpec) -> AgatGains:
+    """K_p and a scalar F_diss ≤ 0 (a list is refused with the key named)."""
+    return AgatGains(kp=controller.kp, f_diss=scalar_gain("controller.f_diss", controller.f_diss))
+
+
+def law(spec: RunSpec) -> Agat:
+    """Theorem 1's law on L for the spec's variant, a frozen callable ``law(q, v, qr, vr, ar)``."""
+    return Agat(MANIFOLD, ERROR_MAP, NAVIGATION, spec.gains, spec.controller.variant)
+
+
+def vector_field(spec: RunSpec):
+    """(t, x) ↦ (ẋ, u) with x ``(..., 6)`` and t a number or ``(...)``: the one closed-loop vector field of the
+    single-run and batch paths (the reference is analytic in t)."""
+    kind = spec.experiment.reference
+    control = law(spec)
+
+    def field(t, x):
+        q, v = split(np.asarray(x))
+        qr, vr, ar = reference(kind, t)
+        u = control(q, v, qr, vr, ar)
+        return np.concatenate([v, MANIFOLD.constraint_acceleration(q, v) + u], axis=-1), u
+
+    return field
 
 
 def build(spec: RunSpec) -> ClosedLoop:
+    field = vector_field(spec)
+    return ClosedLoop(rhs=lambda t, x: field(t, x)[0], control=lambda t, x: field(t, x)[1], project=project,
+                      drift=drift)
+
+
+def batch_system(spec: RunSpec) -> BatchSystem:
+    """The same closed loop for ``pipeline.sim.batch``: states ``(N, 6)``, projected onto TL after each step."""
     kind = spec.experiment.reference
-    g = gains(spec)
-    variant = spec.controller.variant
+    field = vector_field(spec)
+    return BatchSystem(vector_field=field, project=project,
+                       error=lambda t, x: tracking_error(split(x)[0], reference(kind, t)[0]), dim=6)
 
-    def control(t, x):
-        q, v = split(np.asarray(x))
-        qr, vr, ar = reference(kind, t)
-        return agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar)
 
-    def rhs(t, x):
-        q, v = split(x)
-        u = control(t, x)
-        return np.concatenate([v, MANIFOLD.constraint_acceleration(q, v) + u])
-
-    return ClosedLoop(rhs=rhs, control=control, project=project, drift=drift)
+def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
+    """x0 ``(n, 6)`` for a basin study: γ(0) uniform in arc length on L, γ̇(0) = s t_γ with s ~ N(0, velocity_std²);
+    descriptive columns: initial arc distance to the reference γ_r(0) and initial relative speed |γ̇ − γ̇_r(0)|."""
+    q, v = lissajous_initial_states(seed, n, velocity_std)
+    qr, vr, _ = reference(spec.experiment.reference, 0.0)
+    qr_n, vr_n = np.broadcast_to(qr, q.shape), np.broadcast_to(vr, q.shape)
+    cols = {"sample": np.arange(n), **vector_columns("q0", q), **vector_columns("v0", v),
+            "initial_angle": tracking_error(q, qr_n), "initial_rel_speed": np.linalg.norm(v - vr_n, axis=1)}
+    return np.concatenate([q, v], axis=1), cols
 
 
 # ------------------------------------------------------------------------------------------- observables --
@@ -185,54 +220,10 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
     cols.update(
         error=tracking_error(q, qr),
         u_norm=np.linalg.norm(u, axis=-1),
-        lyapunov=closed_loop_lyapunov(gains(spec), NAVIGATION, E, Edot),
+        lyapunov=closed_loop_lyapunov(spec.gains, NAVIGATION, E, Edot),
         drift=drift,
         gain=law_gain(q, qr),
         theta=sphere.great_circle_angle(q, qr),  # angle between the position vectors (E depends on γ via θ)
         gamma_param=liss.parameter(q),
     )
     return cols
-
-
-# ------------------------------------------------------------------------------------------------ figures --
-def _curve_axes(title: str = ""):
-    from .. import plotting
-    import matplotlib.pyplot as plt
-
-    fig, ax = plotting.axes_3d(title)
-    with plt.rc_context(plotting.STYLE):
-        c = liss.psi1(np.linspace(0.0, liss.TWO_PI, 1001))
-        ax.plot(c[:, 0], c[:, 1], c[:, 2], color="0.6", linewidth=0.6, label="$L$")
-        for p, lab in (((-1, 0, 0), "min $\\psi$"), ((1, 0, 0), "max $\\psi$")):
-            ax.scatter(*p, color="k", s=8)
-            ax.text(*p, lab, fontsize=6)
-    return fig, ax
-
-
-def curve_figure():
-    """Paper figure ``lissfig``: the space curve L = ψ1([0, 2π]) with the extrema of ψ = x."""
-    fig, _ = _curve_axes("The space curve $L$")
-    return fig
-
-
-def curve_paths_figure(ref, sys_, title: str = ""):
-    """3-D view: L with the reference (blue) and system (red) paths; dots mark the starts."""
-    from .. import plotting
-
-    fig, ax = _curve_axes(title)
-    plotting.draw_paths_3d(ax, ref, sys_)
-    return fig
-
-
-def figures(run_id: str, meta: dict, traj) -> dict:
-    """Per run: coordinates (paper liss11–liss13 / liss21–liss23), error (log) and |u|, a 3-D view of L."""
-    from .. import plotting
-
-    return plotting.embedded_run_figures(run_id, meta, traj, curve_paths_figure, "lissajous3d", "arc-length error")
-
-
-def group_figures(runs: dict) -> dict:
-    """The curve L (``lissfig``) and, per experiment, error and |u| of every controller (``<experiment>_compare``)."""
-    from .. import plotting
-
-    return {"lissajous_curve": curve_figure(), **plotting.compare_by_experiment(runs, error_label="arc-length error")}

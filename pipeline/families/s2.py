@@ -14,13 +14,16 @@ from typing import Mapping
 
 import numpy as np
 
-from ..config import ConfigError, RunSpec, vector
 from ..control import bullo_murray_s2
-from ..control.agat import AgatGains, agat_control, closed_loop_lyapunov, error_velocity
+from ..control.agat import Agat, AgatGains, error_velocity
+from ..control.bullo_murray_s2 import BulloMurrayS2
 from ..control.error_maps import S2_ERROR_MAP
 from ..control.navigation import HEIGHT_Z
 from ..geometry import sphere
-from ..integrate import ClosedLoop
+from ..sim.batch import BatchSystem
+from ..sim.integrate import ClosedLoop
+from ..sim.sampling import s2_initial_states
+from ..spec import ConfigError, ControllerSpec, RunSpec, scalar_gain, vector
 from .common import apply_policy, vector_columns
 
 LAWS = ("agat", "bullo_murray")
@@ -59,22 +62,22 @@ def split(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray
 
 def project(x: np.ndarray) -> np.ndarray:
     q, v, qr, vr = split(np.asarray(x, dtype=float))
-    q, v = sphere.project_state(q, v)
-    qr, vr = sphere.project_state(qr, vr)
+    q, v = MANIFOLD.project_state(q, v)
+    qr, vr = MANIFOLD.project_state(qr, vr)
     return np.concatenate([q, v, qr, vr], axis=-1)
 
 
 def drift(x: np.ndarray) -> np.ndarray:
     """max(| |γ| − 1 |, |⟨γ, γ̇⟩|) over system and reference, shape ``(...)``."""
     q, v, qr, vr = split(np.asarray(x))
-    return np.max(np.stack([*sphere.drift(q, v), *sphere.drift(qr, vr)]), axis=0)
+    return np.max(np.stack([*MANIFOLD.drift(q, v), *MANIFOLD.drift(qr, vr)]), axis=0)
 
 
 def _state_on_sphere(policy: str, prefix: str, q0, v0) -> tuple[np.ndarray, np.ndarray, list]:
     q0 = np.asarray(q0, dtype=float)
     if np.linalg.norm(q0) < 1e-12:
         raise ConfigError(f"{prefix}.q0", q0.tolist(), "the origin has no nearest point on S²")
-    q, v = sphere.project_state(q0, np.asarray(v0, dtype=float))
+    q, v = MANIFOLD.project_state(q0, np.asarray(v0, dtype=float))
     notes = [
         apply_policy(policy, f"{prefix}.q0", q0, q, "is not on S² (|q0| ≠ 1)"),
         apply_policy(policy, f"{prefix}.v0", v0, v, "is not tangent to S² at q0 (⟨q0, v0⟩ ≠ 0)"),
@@ -92,25 +95,35 @@ def initial_state(spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
 
 def reference_acceleration(qr: np.ndarray, vr: np.ndarray, u_ref: np.ndarray) -> np.ndarray:
     """γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref (eq. ``130`` for the dummy pendulum), shape ``(..., 3)``."""
-    return sphere.constraint_acceleration(qr, vr) + sphere.project_tangent(qr, u_ref)
+    return MANIFOLD.constraint_acceleration(qr, vr) + MANIFOLD.project_tangent(qr, u_ref)
 
 
-def gains(spec: RunSpec) -> AgatGains:
-    return AgatGains(kp=spec.controller.kp, f_diss=float(spec.controller.f_diss))
+def parse_inertia(node) -> None:
+    """S² has no inertia parameter (``Family`` protocol)."""
+    return None
+
+
+def parse_gains(controller: ControllerSpec) -> AgatGains:
+    """K_p and a scalar F_diss ≤ 0 (a list is refused with the key named)."""
+    return AgatGains(kp=controller.kp, f_diss=scalar_gain("controller.f_diss", controller.f_diss))
+
+
+def law(spec: RunSpec):
+    """The spec's law as a frozen callable ``law(q, v, qr, vr, ar)`` (``Agat`` or ``BulloMurrayS2``)."""
+    if spec.controller.law == "bullo_murray":
+        return BulloMurrayS2(MANIFOLD, ERROR_MAP, NAVIGATION, spec.gains)
+    return Agat(MANIFOLD, ERROR_MAP, NAVIGATION, spec.gains, spec.controller.variant)
 
 
 def control_law(spec: RunSpec):
     """u(x) for the spec's law, broadcasting over leading axes of x ``(..., 12)`` → ``(..., 3)``."""
     u_ref = np.asarray(spec.experiment.ref_u, dtype=float)
-    g = gains(spec)
-    law, variant = spec.controller.law, spec.controller.variant
+    control = law(spec)
 
     def u_of(x):
         q, v, qr, vr = split(x)
         ar = reference_acceleration(qr, vr, u_ref)
-        if law == "bullo_murray":
-            return bullo_murray_s2.control(g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar), ar
-        return agat_control(variant, g, MANIFOLD, ERROR_MAP, NAVIGATION, q, v, qr, vr, ar), ar
+        return control(q, v, qr, vr, ar), ar
 
     return u_of
 
@@ -122,7 +135,7 @@ def vector_field(spec: RunSpec):
     def field(t, x):
         q, v, qr, vr = split(np.asarray(x))
         u, ar = u_of(x)
-        a = sphere.constraint_acceleration(q, v) + u
+        a = MANIFOLD.constraint_acceleration(q, v) + u
         return np.concatenate([v, a, vr, ar], axis=-1), u
 
     return field
@@ -135,20 +148,16 @@ def build(spec: RunSpec) -> ClosedLoop:
                       project=project, drift=drift)
 
 
-def batch_system(spec: RunSpec):
-    """The same closed loop for ``pipeline.batch``: states ``(N, 12)``, projection onto TS² × TS² after each step."""
-    from ..batch import BatchSystem
-
+def batch_system(spec: RunSpec) -> BatchSystem:
+    """The same closed loop for ``pipeline.sim.batch``: states ``(N, 12)``, projection onto TS² × TS² after each step."""
     return BatchSystem(vector_field=vector_field(spec), project=project,
-                       error=lambda x: tracking_error(x[..., 0:3], x[..., 6:9]), dim=12)
+                       error=lambda t, x: tracking_error(x[..., 0:3], x[..., 6:9]), dim=12)
 
 
 def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
     """x0 ``(n, 12)`` for a basin study: γ(0) uniform on S², γ̇(0) isotropic Gaussian in T_γS² (std ``velocity_std``
     per tangent coordinate), with the experiment's reference state; and descriptive columns (initial angle to the
     reference, initial relative speed |γ̇ − Tγ̇_r| with the Remark-4 transport T)."""
-    from ..sampling import s2_initial_states
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         ref0, _ = initial_state(spec)
@@ -164,10 +173,7 @@ def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) 
 def lyapunov(spec: RunSpec, x: np.ndarray) -> np.ndarray:
     """The law's Lyapunov function along states x ``(..., 12)``: E_cl (lem1) for agat, W (Remark 4) for bullo_murray."""
     q, v, qr, vr = split(x)
-    if spec.controller.law == "bullo_murray":
-        return bullo_murray_s2.lyapunov(gains(spec), ERROR_MAP, NAVIGATION, q, v, qr, vr)
-    E = ERROR_MAP.E(q, qr)
-    return closed_loop_lyapunov(gains(spec), NAVIGATION, E, error_velocity(ERROR_MAP, q, v, qr, vr))
+    return law(spec).lyapunov(q, v, qr, vr)
 
 
 def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
@@ -194,18 +200,3 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
         drift=drift,
     )
     return cols
-
-
-def figures(run_id: str, meta: dict, traj) -> dict:
-    """Per run: coordinates (paper fig1–fig3 / fig4–fig6), a 3-D view on the sphere, error and |u| against t."""
-    from .. import plotting
-
-    return plotting.embedded_run_figures(run_id, meta, traj, plotting.sphere_figure, "sphere3d",
-                                         "tracking error [rad]")
-
-
-def group_figures(runs: dict) -> dict:
-    """Per experiment: error and |u| of every controller in one figure (``<experiment>_compare``)."""
-    from .. import plotting
-
-    return plotting.compare_by_experiment(runs)

@@ -15,20 +15,23 @@ from typing import Mapping
 
 import numpy as np
 
-from ..config import ConfigError, RunSpec, matrix, vector
 from ..control import agat_lie, bullo_murray
-from ..control.agat_lie import LieGains
+from ..control.agat_lie import AgatLie, LieGains
+from ..control.bullo_murray import BulloMurray
 from ..geometry import so3
-from ..integrate import ClosedLoop
-from ..rigid_body import angular_acceleration
+from ..geometry.rigid_body import angular_acceleration
+from ..sim.batch import BatchSystem
+from ..sim.integrate import ClosedLoop
+from ..sim.sampling import so3_initial_states
+from ..spec import ConfigError, ControllerSpec, RunSpec, matrix, vector
 from .common import apply_policy, vector_columns
 
 LAWS = ("agat_lie", "bullo_murray")
 SYMMETRY_TOL = 1e-12
 
-CONTROLS = {"agat_lie": agat_lie.agat_lie_control, "bullo_murray": bullo_murray.bullo_murray_control}
-LYAPUNOV = {"agat_lie": agat_lie.lyapunov, "bullo_murray": bullo_murray.lyapunov}
-"""Each law's own Lyapunov function: K_pψ(R_rRᵀ) + ½⟨η, 𝕀η⟩ (agat_lie), K_pψ(R_rᵀR) + ½⟨v_e, 𝕀v_e⟩ (bullo_murray)."""
+LAW_CLASSES = {"agat_lie": AgatLie, "bullo_murray": BulloMurray}
+"""Each law with its own Lyapunov function: K_pψ(R_rRᵀ) + ½⟨η, 𝕀η⟩ (agat_lie), K_pψ(R_rᵀR) + ½⟨v_e, 𝕀v_e⟩
+(bullo_murray)."""
 
 
 @dataclass(frozen=True)
@@ -137,28 +140,32 @@ def initial_state(spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
     return join(R, omega, Rr, v_ref), n1 + n2
 
 
-def gains(spec: RunSpec) -> LieGains:
-    c = spec.controller
-    if c.p is None:
+def parse_gains(controller: ControllerSpec) -> LieGains:
+    """K_p, P = diag(controller.p) and F_diss: a number (isotropic) or a diagonal of 3 numbers."""
+    if controller.p is None:
         raise ConfigError("controller.p", None, "the SO(3) laws need P (diagonal)", "set controller.p=[p1,p2,p3]")
-    f = c.f_diss
+    f = controller.f_diss
     f = (f,) * 3 if isinstance(f, float) else tuple(f)
     if len(f) != 3:
         raise ConfigError("controller.f_diss", list(f), "expected a number or 3 numbers (diagonal) on SO(3)")
-    return LieGains.diagonal(c.kp, c.p, f)
+    return LieGains.diagonal(controller.kp, controller.p, f)
+
+
+def law(spec: RunSpec):
+    """The spec's law as a frozen callable ``law(R, Ω, R_r, v_r, v̇_r)`` (``AgatLie`` or ``BulloMurray``)."""
+    return LAW_CLASSES[spec.controller.law](spec.gains, spec.inertia.array)
 
 
 def vector_field(spec: RunSpec):
     """(t, x) ↦ (ẋ, u) with x ``(..., 24)``: the one closed-loop vector field of the single-run and batch paths."""
     I = spec.inertia.array
     Id = np.asarray(spec.experiment.ref_inertia)
-    g = gains(spec)
-    law = CONTROLS[spec.controller.law]
+    control = law(spec)
 
     def field(t, x):
         R, w, Rr, vr = split(np.asarray(x))
         dvr = angular_acceleration(Id, vr)
-        u = law(g, I, R, w, Rr, vr, dvr)
+        u = control(R, w, Rr, vr, dvr)
         return join(R @ so3.hat(w), angular_acceleration(I, w, u), Rr @ so3.hat(vr), dvr), u
 
     return field
@@ -170,21 +177,17 @@ def build(spec: RunSpec) -> ClosedLoop:
                       drift=drift)
 
 
-def batch_system(spec: RunSpec):
-    """The same closed loop for ``pipeline.batch``: states ``(N, 24)``, both attitudes re-orthogonalised (nearest
+def batch_system(spec: RunSpec) -> BatchSystem:
+    """The same closed loop for ``pipeline.sim.batch``: states ``(N, 24)``, both attitudes re-orthogonalised (nearest
     rotation) after every accepted step — the projection the single-run path uses."""
-    from ..batch import BatchSystem
-
     return BatchSystem(vector_field=vector_field(spec), project=project,
-                       error=lambda x: tracking_error(*split(x)[0::2]), dim=24)
+                       error=lambda t, x: tracking_error(*split(x)[0::2]), dim=24)
 
 
 def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
     """x0 ``(n, 24)`` for a basin study: R(0) Haar-uniform on SO(3), Ω(0) isotropic Gaussian (std ``velocity_std``
     per body axis, rad/s), with the experiment's reference state; and descriptive columns (initial angle = rotation
     angle of R_rᵀR, initial relative speed = |Ω − Ad_{R⁻¹R_r} v_r|)."""
-    from ..sampling import so3_initial_states
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         ref0, _ = initial_state(spec)
@@ -214,8 +217,7 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
     ``drift`` is the integrator's max ‖RᵀR − I‖ (R and R_r) before projection (``SimResult.drift``).
     """
     R, w, Rr, vr = split(x)
-    I = spec.inertia.array
-    g = gains(spec)
+    g = spec.gains
     eta = agat_lie.error_velocity(R, w, vr)
     cols = {"t": t}
     cols.update(_matrix_columns("R", R))
@@ -225,77 +227,8 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
     cols.update(
         error=tracking_error(R, Rr),
         u_norm=np.linalg.norm(u, axis=-1),
-        lyapunov=LYAPUNOV[spec.controller.law](g, I, R, w, Rr, vr),
+        lyapunov=law(spec).lyapunov(R, w, Rr, vr),
         psi_E=agat_lie.psi(g.P, agat_lie.error_map(R, Rr)),
         drift=drift,
     )
     return cols
-
-
-LAW_LABELS = {"agat_lie": "proposed (thm2eqn)", "bullo_murray": "Bullo–Murray (132)"}
-
-
-def figures(run_id: str, meta: dict, traj) -> dict:
-    """Per run: error (log) and ‖u‖ (log) against t."""
-    from .. import plotting
-
-    ctrl = run_id.split("-", 1)[1]
-    return {"error_effort": plotting.error_effort_figure({LAW_LABELS.get(ctrl, ctrl): plotting.series(meta, traj)})}
-
-
-def entries_figure(series: dict, entries=((1, 1), (1, 2))):
-    """Paper figures ``fig7``/``fig8``: entries (1,1) and (1,2) of R(t), reference and each controlled trajectory.
-    ``series``: {label: (meta, traj)}; the reference is taken from the first run."""
-    from .. import plotting
-
-    plt = plotting.plt
-    fig, axes = plotting.figure(len(entries), height_in=1.0 + 0.9 * len(entries))
-    colors = [plotting.SYS_COLOR, plotting.ALT_COLOR, "tab:purple"]
-    with plt.rc_context(plotting.STYLE):
-        first = next(iter(series.values()))[1]
-        for ax, (i, j) in zip(axes, entries):
-            ax.plot(first["t"], first[f"R_ref_{i}{j}"], color=plotting.REF_COLOR, label="reference")
-            for (label, (meta, traj)), c in zip(series.items(), colors):
-                ax.plot(traj["t"], traj[f"R_{i}{j}"], color=c, label=label, linestyle="-" if c == colors[0] else "--")
-                plotting.mark_end(ax, meta["t_end"], meta["status"])
-            ax.set_ylabel(f"$R_{{{i}{j}}}$")
-        axes[0].legend(loc="best", frameon=False, ncol=1)
-        axes[-1].set_xlabel(r"$t$ [s]")
-        fig.align_ylabels(axes)
-    return fig
-
-
-def effort_figure(series: dict):
-    """Paper figures ``fig9``/``fig10``: ‖u(t)‖₂ of both laws (linear scale). ``series``: {label: (meta, traj)}."""
-    from .. import plotting
-
-    plt = plotting.plt
-    fig, axes = plotting.figure(1, height_in=2.0)
-    colors = [plotting.SYS_COLOR, plotting.ALT_COLOR, "tab:purple"]
-    with plt.rc_context(plotting.STYLE):
-        for (label, (meta, traj)), c in zip(series.items(), colors):
-            axes[0].plot(traj["t"], traj["u_norm"], color=c, label=label)
-            plotting.mark_end(axes[0], meta["t_end"], meta["status"])
-        axes[0].set_ylabel(r"$\|u\|_2$")
-        axes[0].set_xlabel(r"$t$ [s]")
-        axes[0].legend(loc="upper right", frameon=False)
-    return fig
-
-
-def group_figures(runs: dict) -> dict:
-    """Per experiment: ``<exp>_entries`` (fig7–fig8), ``<exp>_effort`` (fig9 for so3_ic1, fig10 for so3_ic2) and
-    ``<exp>_compare`` (error and ‖u‖ on log scales)."""
-    from .. import plotting
-
-    by_exp: dict[str, dict] = {}
-    for run_id, (meta, traj) in runs.items():
-        exp, ctrl = run_id.split("-", 1)
-        by_exp.setdefault(exp, {})[LAW_LABELS.get(ctrl, ctrl)] = (meta, traj)
-    out = {}
-    for exp, series in by_exp.items():
-        series = dict(sorted(series.items()))
-        out[f"{exp}_entries"] = entries_figure(series)
-        out[f"{exp}_effort"] = effort_figure(series)
-        out[f"{exp}_compare"] = plotting.error_effort_figure(
-            {lab: plotting.series(m, tr) for lab, (m, tr) in series.items()})
-    return out

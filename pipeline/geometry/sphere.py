@@ -67,7 +67,7 @@ def exp(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 class Sphere:
-    """S² as an object with the interface the closed loops use (see ``pipeline.geometry.embedded``)."""
+    """S² as a ``pipeline.geometry.Manifold`` (the interface the closed loops use; see ``pipeline.geometry.embedded``)."""
 
     name = "S2"
     dim_ambient = DIM_AMBIENT
@@ -76,6 +76,7 @@ class Sphere:
     constraint_acceleration = staticmethod(constraint_acceleration)
     project_point = staticmethod(project_point)
     project_state = staticmethod(project_state)
+    drift = staticmethod(drift)
 
     @staticmethod
     def constraint_residual(q: np.ndarray) -> np.ndarray:

@@ -8,10 +8,10 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from pipeline.batch import BatchSettings, simulate_batch
+from pipeline.sim.batch import BatchSettings, simulate_batch
 from pipeline.families import s2
-from pipeline.integrate import simulate
-from pipeline.sampling import s2_initial_states
+from pipeline.sim.integrate import simulate
+from pipeline.sim.sampling import s2_initial_states
 
 from ..conftest import spec_for
 

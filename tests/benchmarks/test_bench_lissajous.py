@@ -1,12 +1,12 @@
-"""Benchmark: one full Lissajous run (run 2, exact law, T = 20 s, 1 ms output grid) through pipeline.simulate.run.
+"""Benchmark: one full Lissajous run (run 2, exact law, T = 20 s, 1 ms output grid) through pipeline.stages.simulate.run.
 Runs only under `make bench` (pytest is configured with --benchmark-skip)."""
 import warnings
 from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 
-from pipeline.config import to_plain
-from pipeline.simulate import run
+from pipeline.stages.config import to_plain
+from pipeline.stages.simulate import run
 
 CONF = str(Path(__file__).resolve().parents[2] / "conf")
 

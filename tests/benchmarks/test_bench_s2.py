@@ -7,7 +7,7 @@ import numpy as np
 from pipeline.families import s2
 
 from ..conftest import spec_for
-from ..helpers import run_in_memory
+from pipeline import families
 
 
 def test_bench_s2_rhs(benchmark):
@@ -20,17 +20,17 @@ def test_bench_s2_rhs(benchmark):
 
 def test_bench_s2_run1_exact(benchmark):
     spec = spec_for("experiment=s2_run1", "controller=agat_exact")
-    res = benchmark.pedantic(run_in_memory, args=(spec,), rounds=3, iterations=1)[0]
+    res = benchmark.pedantic(families.run, args=(spec,), rounds=3, iterations=1).result
     assert res.status in ("ok", "breakdown")
 
 
 def test_bench_s2_run1_printed(benchmark):
     spec = spec_for("experiment=s2_run1", "controller=agat_printed")
-    res = benchmark.pedantic(run_in_memory, args=(spec,), rounds=1, iterations=1)[0]
+    res = benchmark.pedantic(families.run, args=(spec,), rounds=1, iterations=1).result
     assert res.t_end > 0
 
 
 def test_bench_s2_run2_printed(benchmark):
     spec = spec_for("experiment=s2_run2", "controller=agat_printed")
-    res = benchmark.pedantic(run_in_memory, args=(spec,), rounds=3, iterations=1)[0]
+    res = benchmark.pedantic(families.run, args=(spec,), rounds=3, iterations=1).result
     assert res.status == "ok"

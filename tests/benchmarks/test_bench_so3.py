@@ -3,9 +3,9 @@ from __future__ import annotations
 
 from ..conftest import compose_plain
 
-from pipeline.config import run_spec
+from pipeline.stages.config import run_spec
 from pipeline.families import so3 as fam
-from pipeline.integrate import simulate
+from pipeline.sim.integrate import simulate
 
 
 def test_bench_so3_ic1_agat_lie(benchmark):

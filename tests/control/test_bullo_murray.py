@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from pipeline.control import bullo_murray as B
 from pipeline.control.agat_lie import LieGains, dpsi, psi
 from pipeline.geometry import so3
-from pipeline.rigid_body import angular_acceleration
+from pipeline.geometry.rigid_body import angular_acceleration
 
 seeds = st.integers(0, 2**32 - 1)
 INERTIA = np.array([[4.0, 1.0, 1.0], [1.0, 5.0, 2.0], [1.0, 2.0, 6.3]])

@@ -10,13 +10,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from pipeline.control.error_maps import (
-    S2_ERROR_MAP,
-    S2_ERROR_MAP_MIRRORED,
-    s2_error_map_printed,
-    s2_printed_tensors,
-)
+from pipeline.control.error_maps import S2_ERROR_MAP, S2_ERROR_MAP_MIRRORED
 from pipeline.control.navigation import HEIGHT_Z
+
+from .printed import s2_error_map_printed, s2_printed_tensors
 
 vec3 = arrays(np.float64, 3, elements=st.floats(-1, 1, allow_nan=False, width=64))
 H = 1e-6

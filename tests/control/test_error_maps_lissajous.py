@@ -7,8 +7,10 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from pipeline.control.error_maps import LISSAJOUS_ERROR_MAP as EM
-from pipeline.control.error_maps import liss_printed_tensors
+
 from pipeline.geometry import lissajous as liss
+
+from .printed import liss_printed_tensors
 
 angle = st.floats(0.0, 2 * np.pi, allow_nan=False)
 ambient = arrays(np.float64, (3,), elements=st.floats(-2.0, 2.0))

@@ -7,10 +7,10 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.integrate import quad
 
-from pipeline.config import SolverSpec
+from pipeline.spec import SolverSpec
 from pipeline.control.navigation import LinearNavigation
 from pipeline.geometry import lissajous as liss
-from pipeline.integrate import ClosedLoop, simulate
+from pipeline.sim.integrate import ClosedLoop, simulate
 
 angle = st.floats(0.0, 2 * np.pi, allow_nan=False)
 points = arrays(np.float64, (3,), elements=st.floats(-2.0, 2.0))
@@ -118,7 +118,7 @@ def test_nearest_point_is_the_global_minimiser(q):
 
 @pytest.mark.parametrize("t0, speed", [(1.0, 1.0), (2.5, 3.0)])
 def test_free_particle_stays_on_L_and_conserves_speed(t0, speed):
-    """Physics: γ̈ = a_N(γ, γ̇) (u = 0, geod1/geod2) integrated with pipeline.integrate.simulate for 20 s keeps
+    """Physics: γ̈ = a_N(γ, γ̇) (u = 0, geod1/geod2) integrated with pipeline.sim.integrate.simulate for 20 s keeps
     |h(γ)| ≤ 1e-9 on the whole output grid and conserves the speed |γ̇| (relative change ≤ 1e-8)."""
     M = liss.LISSAJOUS
 

@@ -1,0 +1,160 @@
+"""Typed specs and validators: the vocabulary every layer shares. A leaf: it imports nothing else from the package.
+
+A composed Hydra config becomes these frozen dataclasses at one boundary (``pipeline.stages.config``); the library
+below the stages never sees Hydra or OmegaConf. Every check names the offending key and value and says how to fix it
+(``ConfigError``), so a stage can print one line and exit with status 2 instead of a traceback.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Optional
+
+import numpy as np
+
+POLICIES = ("project", "strict")
+SOLVER_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+class ConfigError(ValueError):
+    """A bad configuration value: ``key = value: problem (fix)``."""
+
+    def __init__(self, key: str, value: Any, problem: str, fix: str = ""):
+        self.key, self.value, self.problem, self.fix = key, value, problem, fix
+        msg = f"{key} = {value!r}: {problem}"
+        if fix:
+            msg += f" ({fix})"
+        super().__init__(msg)
+
+
+# ------------------------------------------------------------------------------------------------- typed specs --
+@dataclass(frozen=True)
+class SolverSpec:
+    name: str
+    method: str
+    rtol: float
+    atol: float
+    reproject_every: float
+    max_step: float = 0.05
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    name: str
+    law: str
+    variant: str
+    kp: float
+    f_diss: Any  # float, or tuple of floats for a diagonal
+    u_max: float
+    p: Optional[tuple] = None
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: the family's typed experiment, its parsed gains (``Family.parse_gains``) and the solver settings."""
+
+    run_id: str
+    family: str
+    experiment: Any  # the family's frozen experiment dataclass
+    controller: ControllerSpec
+    solver: SolverSpec
+    horizon: float
+    output_dt: float
+    initial_state_policy: str
+    inertia: Any = None
+    gains: Any = None  # the family's frozen gains dataclass (AgatGains, LieGains)
+
+
+@dataclass(frozen=True)
+class SweepGridSpec:
+    laws: tuple[str, ...]
+    kp: tuple[float, ...]
+    f_diss: tuple[float, ...]
+    n: int
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A basin study (conf/sweep/*.yaml): n sampled initial states × laws, plus an optional (K_p, F_diss) grid."""
+
+    name: str
+    experiment: str  # the experiment whose reference, u_ref and gains are used
+    laws: tuple[str, ...]  # controller config names (conf/controller/<law>.yaml)
+    n: int
+    seed: int
+    velocity_std: float
+    horizon: float
+    tol: float
+    method: str
+    rtol: float
+    atol: float
+    max_steps: Optional[int]
+    chunk: int
+    grid: Optional[SweepGridSpec]
+
+
+# ------------------------------------------------------------------------------------------------- validators --
+def finite_number(key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(key, value, "expected a number", f"set {key}=<number>")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ConfigError(key, value, "must be finite (no NaN or inf)", f"set {key}=<finite number>")
+    return x
+
+
+def positive(key: str, value: Any) -> float:
+    x = finite_number(key, value)
+    if x <= 0:
+        raise ConfigError(key, value, "must be > 0", f"set {key}=<positive number>")
+    return x
+
+
+def positive_int(key: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+        raise ConfigError(key, value, "must be a positive integer", f"set {key}=<integer ≥ 1>")
+    return int(value)
+
+
+def vector(key: str, value: Any, n: int) -> tuple[float, ...]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+        raise ConfigError(key, value, f"expected a list of {n} numbers", f"set {key}=[{', '.join(['x'] * n)}]")
+    items = list(value)
+    if len(items) != n:
+        raise ConfigError(key, items, f"expected {n} numbers, got {len(items)}", f"give {key} exactly {n} entries")
+    return tuple(finite_number(f"{key}[{i}]", x) for i, x in enumerate(items))
+
+
+def matrix(key: str, value: Any, n: int) -> np.ndarray:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != n:
+        raise ConfigError(key, value, f"expected a {n}×{n} matrix (list of {n} rows)")
+    return np.array([vector(f"{key}[{i}]", row, n) for i, row in enumerate(value)])
+
+
+def choice(key: str, value: Any, options: tuple[str, ...]) -> str:
+    if value not in options:
+        raise ConfigError(key, value, f"expected one of {', '.join(options)}")
+    return str(value)
+
+
+def names(key: str, value: Any) -> tuple[str, ...]:
+    """A non-empty list of controller config names."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or not len(value):
+        raise ConfigError(key, value, "expected a non-empty list of controller names", f"set {key}=[agat_exact]")
+    return tuple(str(v) for v in value)
+
+
+def scalar_gain(key: str, value: Any) -> float:
+    """A gain that must be one number (S², L): a list is refused with the key named."""
+    if isinstance(value, (list, tuple)):
+        raise ConfigError(key, list(value), "expected one number on this manifold (a diagonal is for SO(3))",
+                          f"set {key}=<number>")
+    return finite_number(key, value)
+
+
+def config_hash(plain: Mapping) -> str:
+    """sha256 of the resolved config (canonical JSON, sorted keys), first 16 hex digits."""
+    blob = json.dumps(plain, sort_keys=True, separators=(",", ":"), default=str).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]

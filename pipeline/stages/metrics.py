@@ -1,0 +1,97 @@
+"""Stage ``metrics``: results/runs/<run>/ → results/metrics.json and results/tables/metrics.{csv,md,tex}.
+
+    python -m pipeline.stages.metrics                      # the runs listed in conf/pipeline.yaml
+    python -m pipeline.stages.metrics --runs-dir results/multirun/<sweep> --out results/sweep_<name>   # summarise a sweep
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.run_metrics import METRIC_KEYS, run_metrics
+from ..plots.tables import to_csv, to_latex, to_markdown
+from . import io
+from .results import MissingRun, load_run, pipeline_runs
+
+
+PLOT_STEP = 0.01  # s: grid of the small CSV exports behind `dvc plots`
+
+
+def metrics_for(run_dirs: dict[str, Path], plots_dir: Path | None = None) -> dict[str, dict]:
+    """Metrics of each run; with ``plots_dir`` also write ``<run>.csv`` (t, error, u_norm every PLOT_STEP s)."""
+    out = {}
+    for run_id, d in run_dirs.items():
+        meta, traj = load_run(d)
+        cols = {c: traj[c].to_numpy() for c in traj.columns}
+        out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
+        if plots_dir is not None:
+            t = cols["t"]
+            stride = max(1, int(round(PLOT_STEP / (t[1] - t[0])))) if t.size > 1 else 1
+            idx = np.unique(np.r_[np.arange(0, t.size, stride), t.size - 1])
+            rows = [[float(t[i]), float(cols["error"][i]), float(cols["u_norm"][i])] for i in idx]
+            io.write_text(plots_dir / f"{run_id}.csv", to_csv(["t", "error", "u_norm"], rows))
+    return out
+
+
+def write_table(tables_dir: Path, name: str, header: list, rows: list) -> None:
+    """``tables_dir/<name>.{csv,md,tex}`` from one header and row list."""
+    for ext, render in (("csv", to_csv), ("md", to_markdown), ("tex", to_latex)):
+        io.write_text(tables_dir / f"{name}.{ext}", render(header, rows))
+
+
+def write_outputs(metrics: dict[str, dict], metrics_path: Path, tables_dir: Path) -> None:
+    header = ["run"] + [k for k in METRIC_KEYS if k != "config_hash"]
+    rows = [[run] + [rec[k] for k in header[1:]] for run, rec in metrics.items()]
+    io.write_json(metrics_path, metrics)
+    write_table(tables_dir, "metrics", header, rows)
+
+
+SO3_EFFORT_KEYS = ("status", "error_t20", "t_settle", "u_peak", "u_l2sq", "u_l1")
+
+
+def write_so3_effort(metrics: dict[str, dict], tables_dir: Path) -> bool:
+    """The SO(3) comparison of the two laws (paper, Remark 1 and figures fig9/fig10: the control-effort claim as
+    numbers) → ``tables_dir/so3_effort.{csv,md,tex}``: one row per SO(3) run (run id ``so3_<ic>-<law>``), columns
+    final error (error at T = 20 s), t_settle, u_peak, u_l2sq, u_l1. Returns False (writes nothing) without SO(3) runs."""
+    runs = {r: rec for r, rec in metrics.items() if r.startswith("so3_") and "-" in r}
+    if not runs:
+        return False
+    header = ["experiment", "law", *SO3_EFFORT_KEYS]
+    rows = [[*r.split("-", 1), *(rec[k] for k in SO3_EFFORT_KEYS)] for r, rec in sorted(runs.items())]
+    write_table(tables_dir, "so3_effort", header, rows)
+    return True
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--results", default="results", help="results folder (default: results)")
+    ap.add_argument("--runs-dir", help="summarise every finished run below this folder (e.g. a multirun sweep)")
+    ap.add_argument("--out", help="output folder for metrics.json and tables/ (default: --results)")
+    args = ap.parse_args(argv)
+    results = Path(args.results)
+    if args.runs_dir:
+        root = Path(args.runs_dir)
+        dirs = {str(p.parent.relative_to(root)) or root.name: p.parent for p in sorted(root.rglob("meta.json"))}
+        if not dirs:
+            print(f"error: --runs-dir {root}: no finished run (meta.json) below it", file=sys.stderr)
+            return 2
+    else:
+        dirs = {r: results / "runs" / r for r in pipeline_runs()}
+    out = Path(args.out) if args.out else results
+    try:
+        metrics = metrics_for(dirs, plots_dir=None if args.runs_dir else out / "plots")
+    except MissingRun as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    write_outputs(metrics, out / "metrics.json", out / "tables")
+    write_so3_effort(metrics, out / "tables")
+    for run, rec in metrics.items():
+        print(f"{run}: {rec['status']}, t_end = {rec['t_end']:.4g} s, u_peak = {rec['u_peak']:.4g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

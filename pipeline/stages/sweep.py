@@ -1,0 +1,131 @@
+"""Stage ``sweep``: a basin study — many sampled initial states × several laws (and a (K_p, F_diss) grid) — with the
+batched simulator.
+
+    python -m pipeline.stages.sweep sweep=s2_basin sweep.n=10000
+    python -m pipeline.stages.sweep sweep=s2_basin sweep.grid=null          # skip the gain grid
+
+Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
+(per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance, speed).
+Each law's closed loop comes from exactly the configs a single run uses (experiment + controller), composed with
+Hydra. Bad config values end the stage with one line on stderr and exit status 2.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import hydra
+import numpy as np
+import pandas as pd
+from hydra import compose
+from omegaconf import DictConfig
+from tqdm import tqdm
+
+from ..analysis.basin import summarise
+from ..families import FAMILIES
+from ..sim.batch import BatchSettings, outcome_names, simulate_batch
+from ..spec import ConfigError, RunSpec, SweepSpec, config_hash
+from . import io
+from .cli import run_hydra, stage_task
+from .config import run_spec, sweep_spec, to_plain
+from .provenance import provenance
+
+
+def law_spec(sweep: SweepSpec, law: str, overrides: tuple[str, ...] = ()) -> RunSpec:
+    """The RunSpec of one law in the study: ``experiment=<sweep.experiment> controller=<law>`` + overrides."""
+    try:
+        cfg = compose("config", overrides=[f"experiment={sweep.experiment}", f"controller={law}",
+                                           f"horizon={sweep.horizon}", *overrides])
+    except hydra.errors.MissingConfigException as err:
+        raise ConfigError("sweep.laws" if law else "sweep.experiment", law, str(err).splitlines()[0]) from None
+    return run_spec(to_plain(cfg))
+
+
+def initial_states(spec: RunSpec, sweep: SweepSpec, n: int, seed: int) -> tuple[np.ndarray, dict]:
+    """x0 ``(n, d)``: sampled system states (the family's sampler) with the experiment's reference state; and
+    descriptive columns (always ``sample``, ``initial_angle``, ``initial_rel_speed``)."""
+    return FAMILIES[spec.family].basin_initial_states(spec, seed, n, sweep.velocity_std)
+
+
+def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show: bool) -> dict:
+    settings = BatchSettings(horizon=sweep.horizon, u_max=spec.controller.u_max, tol=sweep.tol, method=sweep.method,
+                             rtol=sweep.rtol, atol=sweep.atol, max_steps=sweep.max_steps, chunk=sweep.chunk)
+    system = FAMILIES[spec.family].batch_system(spec)
+    started = time.perf_counter()
+    with tqdm(total=x0.shape[0], desc=label, unit="state", disable=not show, file=sys.stderr) as bar:
+        res = simulate_batch(system, x0, settings, progress=bar.update)
+    wall = time.perf_counter() - started
+    rate = x0.shape[0] / wall if wall > 0 else float("inf")
+    print(f"{label}: {x0.shape[0]} initial states in {wall:.2f} s ({rate:.1f} states/s)", file=sys.stderr)
+    res["_wall_s"] = wall
+    return res
+
+
+def _scalar(f) -> float:
+    """A gain as one table cell: the number, or the common value of a diagonal; NaN for an anisotropic diagonal
+    (its full value is in summary.json)."""
+    vals = np.atleast_1d(np.asarray(f, dtype=float))
+    return float(vals[0]) if np.all(vals == vals[0]) else float("nan")
+
+
+def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.DataFrame:
+    f_diss = _scalar(f_diss)
+    out = {k: v for k, v in res.items() if not k.startswith("_")}
+    out["outcome"] = outcome_names(out["outcome"]).astype(str)
+    return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
+
+
+def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
+    sweep = sweep_spec(cfg_plain.get("sweep"))
+    frames, per_law, grid_rows, families, caps = [], {}, [], set(), set()
+    for law in sweep.laws:
+        spec = law_spec(sweep, law)
+        families.add(spec.family)
+        caps.add(spec.controller.u_max)
+        x0, cols = initial_states(spec, sweep, sweep.n, sweep.seed)
+        res = run_batch(spec, sweep, x0, f"{sweep.name}/{law}", show)
+        frames.append(_frame(res, cols, law, spec.controller.kp, spec.controller.f_diss, "basin"))
+        per_law[law] = {**summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"]),
+                        "kp": spec.controller.kp, "f_diss": spec.controller.f_diss, "wall_s": res["_wall_s"],
+                        "states_per_s": sweep.n / res["_wall_s"]}
+    if sweep.grid is not None:
+        g = sweep.grid
+        for law in g.laws:
+            for kp in g.kp:
+                for fd in g.f_diss:
+                    spec = law_spec(sweep, law, (f"controller.kp={kp}", f"controller.f_diss={fd}"))
+                    x0, cols = initial_states(spec, sweep, g.n, sweep.seed + 1)
+                    res = run_batch(spec, sweep, x0, f"{sweep.name}/grid/{law}/kp={kp},f_diss={fd}", show)
+                    frames.append(_frame(res, cols, law, kp, fd, "grid"))
+                    s = summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"])
+                    grid_rows.append({"law": law, "kp": kp, "f_diss": fd, **s["fractions"]["converged"],
+                                      "n": g.n, "step_limited": s["step_limited"]})
+    table = pd.concat(frames, ignore_index=True)
+    (out_dir / "summary.json").unlink(missing_ok=True)  # summary.json marks a finished study
+    io.write_parquet(out_dir / "outcomes.parquet", table)
+    summary = {"name": sweep.name, "family": "/".join(sorted(families)),
+               "u_max": caps.pop() if len(caps) == 1 else None,
+               "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
+               "laws": per_law, "grid": grid_rows, "config": cfg_plain, "config_hash": config_hash(cfg_plain),
+               "provenance": provenance()}
+    io.write_json(out_dir / "summary.json", summary)
+    return summary
+
+
+@hydra.main(config_path="../../conf", config_name="study", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    summary = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, show=bool(plain.get("progress", True))))
+    for law, rec in summary["laws"].items():
+        parts = ", ".join(f"{k} {v['fraction']:.3f} [{v['wilson95'][0]:.3f}, {v['wilson95'][1]:.3f}]"
+                          for k, v in rec["fractions"].items())
+        print(f"{law}: {parts}")
+
+
+def validate(cfg_plain: dict) -> None:
+    """The checks that can fail before any study runs (the typed sweep spec)."""
+    sweep_spec(cfg_plain.get("sweep"))
+
+
+if __name__ == "__main__":
+    run_hydra(main, validate=validate, config_name="study")

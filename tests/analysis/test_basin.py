@@ -1,0 +1,33 @@
+"""Basin-study summaries: the Wilson score interval and the outcome fractions."""
+import numpy as np
+import pytest
+
+from pipeline.analysis.basin import Z95, summarise, wilson_interval
+
+
+@pytest.mark.parametrize("n", [1, 8, 40, 10000])
+def test_wilson_at_zero_successes_has_closed_form(n):
+    """k = 0: the Wilson interval is [0, z²/(n + z²)] exactly (the lower bound is 0, not a rounding residue)."""
+    lo, hi = wilson_interval(0, n)
+    assert lo == 0.0
+    assert hi == pytest.approx(Z95**2 / (n + Z95**2), rel=1e-12)
+    assert wilson_interval(n, n) == (pytest.approx(1 - hi, rel=1e-12), 1.0)
+
+
+def test_wilson_is_symmetric_and_contains_the_estimate():
+    """wilson(k, n) = 1 − reversed wilson(n − k, n), and k/n lies inside, for every k at n = 37."""
+    n = 37
+    for k in range(n + 1):
+        lo, hi = wilson_interval(k, n)
+        lo2, hi2 = wilson_interval(n - k, n)
+        assert lo == pytest.approx(1 - hi2, abs=1e-12) and hi == pytest.approx(1 - lo2, abs=1e-12)
+        assert lo <= k / n <= hi
+
+
+def test_summary_fractions_sum_to_one_and_ignore_infinite_peaks():
+    """Counts per class sum to n; |u| quantiles use the finite peaks only."""
+    out = summarise(np.array([0, 1, 1, 2]), np.array([1.0, np.inf, 5.0, 3.0]), np.array([np.nan, 0.1, 0.2, np.nan]),
+                    np.array([False, False, False, True]))
+    assert sum(v["count"] for v in out["fractions"].values()) == 4
+    assert out["fractions"]["breakdown"]["fraction"] == 0.5
+    assert out["peak_u_quantiles"]["q50"] == 3.0 and out["step_limited"] == 1
