@@ -7,20 +7,79 @@ With ad*_Ω μ = μ × Ω (pipeline.geometry.so3), (𝕀Ω) × Ω = ad*_Ω 𝕀�
 Ω̇ − 𝕀^♯ ad*_Ω 𝕀Ω = 𝕀^♯ F = u. The free body (u = 0) conserves the energy ½⟨Ω, 𝕀Ω⟩ and |𝕀Ω| (the spatial angular
 momentum R𝕀Ω is constant and R is orthogonal).
 
-Shapes: R ``(..., 3, 3)``, Ω, u ``(..., 3)``, inertia ``(3, 3)``.
+Kernels (``*_k``, per state, tuples as in pipeline.geometry.so3: vectors 3-tuples, matrices row-major 9-tuples; the
+inverse inertia 𝕀⁻¹ is passed in, computed once outside the kernel). Batch wrappers (public names): R ``(..., 3, 3)``,
+Ω, u ``(..., 3)``, inertia ``(3, 3)``.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .geometry import so3
-from .geometry.linalg import dot
+from .geometry.so3 import M3, M_, S_, V3, jit, load3, load9, rows, rows_jit, store3, store9
+
+
+@jit
+def gyroscopic_k(I, Iinv, w):
+    """𝕀^♯ ad*_Ω 𝕀Ω = 𝕀⁻¹((𝕀Ω) × Ω) (``dynliegrp``)."""
+    return so3.matvec3(Iinv, so3.cross3(so3.matvec3(I, w), w))
+
+
+@jit
+def angular_acceleration_k(I, Iinv, w, u):
+    """Ω̇ = 𝕀⁻¹((𝕀Ω) × Ω) + u (``dynliegrp``)."""
+    return so3.add3(gyroscopic_k(I, Iinv, w), u)
+
+
+@jit
+def attitude_rate_k(R, w):
+    """Ṙ = R Ω̂ (``dynliegrp`` first line)."""
+    return so3.matmul3(R, so3.hat3(w))
+
+
+@jit
+def energy_k(I, w):
+    """½⟨Ω, 𝕀Ω⟩."""
+    return 0.5 * so3.dot3(w, so3.matvec3(I, w))
+
+
+@jit
+def momentum_norm_k(I, w):
+    """|𝕀Ω|."""
+    return so3.norm3(so3.matvec3(I, w))
+
+
+@rows_jit(M_, M_, M_, M_)
+def _gyroscopic_rows(I, Iinv, w, out):
+    for n in range(w.shape[0]):
+        store3(out[n], 0, gyroscopic_k(load9(I[n], 0), load9(Iinv[n], 0), load3(w[n], 0)))
+
+
+@rows_jit(M_, M_, M_)
+def _attitude_rate_rows(R, w, out):
+    for n in range(w.shape[0]):
+        store9(out[n], 0, attitude_rate_k(load9(R[n], 0), load3(w[n], 0)))
+
+
+@rows_jit(M_, M_, S_)
+def _energy_rows(I, w, out):
+    for n in range(w.shape[0]):
+        out[n] = energy_k(load9(I[n], 0), load3(w[n], 0))
+
+
+@rows_jit(M_, M_, S_)
+def _momentum_rows(I, w, out):
+    for n in range(w.shape[0]):
+        out[n] = momentum_norm_k(load9(I[n], 0), load3(w[n], 0))
 
 
 def gyroscopic(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """𝕀^♯ ad*_Ω 𝕀Ω = 𝕀⁻¹((𝕀Ω) × Ω) (``dynliegrp``), shape ``(..., 3)``."""
     I = np.asarray(inertia, dtype=float)
-    return so3.matvec(np.linalg.inv(I), so3.ad_star(omega, so3.matvec(I, omega)))
+    lead, (I2, Iinv2, w2) = rows((I, M3), (np.linalg.inv(I), M3), (omega, V3))
+    out = np.empty((w2.shape[0], 3))
+    _gyroscopic_rows(I2, Iinv2, w2, out)
+    return out.reshape(lead + V3)
 
 
 def angular_acceleration(inertia: np.ndarray, omega: np.ndarray, u: np.ndarray | float = 0.0) -> np.ndarray:
@@ -30,14 +89,23 @@ def angular_acceleration(inertia: np.ndarray, omega: np.ndarray, u: np.ndarray |
 
 def attitude_rate(R: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Ṙ = R Ω̂ (body velocity Ω = vee(RᵀṘ), ``dynliegrp`` first line), shape ``(..., 3, 3)``."""
-    return np.asarray(R) @ so3.hat(omega)
+    lead, (R2, w2) = rows((R, M3), (omega, V3))
+    out = np.empty((w2.shape[0], 9))
+    _attitude_rate_rows(R2, w2, out)
+    return out.reshape(lead + M3)
 
 
 def energy(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Kinetic energy ½⟨Ω, 𝕀Ω⟩, shape ``(...)``."""
-    return 0.5 * dot(omega, so3.matvec(np.asarray(inertia, dtype=float), omega))
+    lead, (I2, w2) = rows((inertia, M3), (omega, V3))
+    out = np.empty(w2.shape[0])
+    _energy_rows(I2, w2, out)
+    return out.reshape(lead)
 
 
 def momentum_norm(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """|𝕀Ω| (body angular momentum magnitude), shape ``(...)``."""
-    return np.linalg.norm(so3.matvec(np.asarray(inertia, dtype=float), omega), axis=-1)
+    lead, (I2, w2) = rows((inertia, M3), (omega, V3))
+    out = np.empty(w2.shape[0])
+    _momentum_rows(I2, w2, out)
+    return out.reshape(lead)

@@ -50,7 +50,9 @@ Derivation of the law (checked sign by sign)
 Gains: the paper's SO(3) example gives P = diag(4, 4.5, 4.2) and F_diss = −diag(3.5, 3.5, 3.7) but no K_p; P carries
 the proportional gain and we use K_p = 1 (``controller.kp``).
 
-Shapes: R, R_r ``(..., 3, 3)``; Ω, v_r, v̇_r ``(..., 3)``; inertia, P, F_diss ``(3, 3)``.
+Kernels (``*_k``, numba, per state; tuples as in pipeline.geometry.so3 — vectors 3-tuples, matrices row-major
+9-tuples; 𝕀⁻¹ is passed in, computed once outside) are the one implementation; the public functions are their batch
+wrappers. Shapes of the batch API: R, R_r ``(..., 3, 3)``; Ω, v_r, v̇_r ``(..., 3)``; inertia, P, F_diss ``(3, 3)``.
 """
 from __future__ import annotations
 
@@ -59,8 +61,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import so3
-from ..geometry.linalg import dot
-from ..rigid_body import gyroscopic
+from ..geometry.so3 import M3, M_, S_, V3, jit, load3, load9, rows, rows_jit, store3, store9
+from ..rigid_body import gyroscopic_k
 
 
 @dataclass(frozen=True)
@@ -76,15 +78,133 @@ class LieGains:
         return LieGains(float(kp), np.diag(np.asarray(p, dtype=float)), np.diag(np.asarray(f_diss, dtype=float)))
 
 
+# --------------------------------------------------------------------------------------------------------------------
+# Kernels.
+# --------------------------------------------------------------------------------------------------------------------
+
+@jit
+def psi_k(P, E):
+    """ψ(E) = tr(P(I₃ − E)) = tr P − Σ_ij P_ij E_ji."""
+    s = 0.0
+    for i in range(3):
+        for j in range(3):
+            s += P[3 * i + j] * E[3 * j + i]
+    return (P[0] + P[4] + P[8]) - s
+
+
+@jit
+def dpsi_k(P, E):
+    """μ(E) = vee(PE − EᵀP) (vee of A − Aᵀ for A = PE: (A₂₁ − A₁₂, A₀₂ − A₂₀, A₁₀ − A₀₁))."""
+    A = so3.matmul3(P, E)
+    return (A[7] - A[5], A[2] - A[6], A[3] - A[1])
+
+
+@jit
+def psi_hessian_k(P, E):
+    """H = tr(PE) I − sym(PE)."""
+    A = so3.matmul3(P, E)
+    t = A[0] + A[4] + A[8]
+    return (t - A[0], -0.5 * (A[1] + A[3]), -0.5 * (A[2] + A[6]),
+            -0.5 * (A[3] + A[1]), t - A[4], -0.5 * (A[5] + A[7]),
+            -0.5 * (A[6] + A[2]), -0.5 * (A[7] + A[5]), t - A[8])
+
+
+@jit
+def error_map_k(R, Rr):
+    """E = R_r Rᵀ (``errmap``)."""
+    return so3.matmulT3(Rr, R)
+
+
+@jit
+def error_velocity_k(R, w, vr):
+    """η = R(v_r − Ω)."""
+    return so3.matvec3(R, so3.sub3(vr, w))
+
+
+@jit
+def agat_lie_control_k(kp, P, F, I, Iinv, R, w, Rr, vr, dvr):
+    """``thm2eqn`` ("(law)" in the module docstring):
+    u = −Rᵀ w + Rᵀ ∇^𝔤_η η + v̇_r + Ω × v_r − 𝕀⁻¹((𝕀Ω) × Ω),  w = 𝕀⁻¹(−K_p μ(E) + F_diss η)."""
+    E = error_map_k(R, Rr)
+    eta = error_velocity_k(R, w, vr)
+    wv = so3.matvec3(Iinv, so3.add3(so3.scale3(-kp, dpsi_k(P, E)), so3.matvec3(F, eta)))
+    u = so3.scale3(-1.0, so3.matTvec3(R, wv))
+    u = so3.add3(u, so3.matTvec3(R, so3.connection_k(I, Iinv, eta, eta)))
+    u = so3.add3(u, dvr)
+    u = so3.add3(u, so3.cross3(w, vr))
+    return so3.sub3(u, gyroscopic_k(I, Iinv, w))
+
+
+@jit
+def lyapunov_k(kp, P, I, R, w, Rr, vr):
+    """V = K_p ψ(E) + ½⟨η, 𝕀η⟩."""
+    eta = error_velocity_k(R, w, vr)
+    return kp * psi_k(P, error_map_k(R, Rr)) + 0.5 * so3.dot3(eta, so3.matvec3(I, eta))
+
+
+@rows_jit(M_, M_, S_)
+def _psi_rows(P, E, out):
+    for n in range(E.shape[0]):
+        out[n] = psi_k(load9(P[n], 0), load9(E[n], 0))
+
+
+@rows_jit(M_, M_, M_)
+def _dpsi_rows(P, E, out):
+    for n in range(E.shape[0]):
+        store3(out[n], 0, dpsi_k(load9(P[n], 0), load9(E[n], 0)))
+
+
+@rows_jit(M_, M_, M_)
+def _hessian_rows(P, E, out):
+    for n in range(E.shape[0]):
+        store9(out[n], 0, psi_hessian_k(load9(P[n], 0), load9(E[n], 0)))
+
+
+@rows_jit(M_, M_, M_)
+def _error_map_rows(R, Rr, out):
+    for n in range(R.shape[0]):
+        store9(out[n], 0, error_map_k(load9(R[n], 0), load9(Rr[n], 0)))
+
+
+@rows_jit(M_, M_, M_, M_)
+def _error_velocity_rows(R, w, vr, out):
+    for n in range(R.shape[0]):
+        store3(out[n], 0, error_velocity_k(load9(R[n], 0), load3(w[n], 0), load3(vr[n], 0)))
+
+
+@rows_jit("float64", M_, M_, M_, M_, M_, M_, M_, M_, M_, M_)
+def _control_rows(kp, P, F, I, Iinv, R, w, Rr, vr, dvr, out):
+    for n in range(R.shape[0]):
+        store3(out[n], 0, agat_lie_control_k(kp, load9(P[n], 0), load9(F[n], 0), load9(I[n], 0), load9(Iinv[n], 0),
+                                             load9(R[n], 0), load3(w[n], 0), load9(Rr[n], 0), load3(vr[n], 0),
+                                             load3(dvr[n], 0)))
+
+
+@rows_jit("float64", M_, M_, M_, M_, M_, M_, S_)
+def _lyapunov_rows(kp, P, I, R, w, Rr, vr, out):
+    for n in range(R.shape[0]):
+        out[n] = lyapunov_k(kp, load9(P[n], 0), load9(I[n], 0), load9(R[n], 0), load3(w[n], 0), load9(Rr[n], 0),
+                            load3(vr[n], 0))
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# Public batch API.
+# --------------------------------------------------------------------------------------------------------------------
+
 def psi(P: np.ndarray, E: np.ndarray) -> np.ndarray:
     """ψ(E) = tr(P(I₃ − E)) (Remark 1 of section "AGAT for an SMS on a Lie group"). ``(..., 3, 3)`` → ``(...)``."""
-    return np.trace(P) - np.einsum("ij,...ji->...", P, E)
+    lead, (P2, E2) = rows((P, M3), (E, M3))
+    out = np.empty(E2.shape[0])
+    _psi_rows(P2, E2, out)
+    return out.reshape(lead)
 
 
 def dpsi(P: np.ndarray, E: np.ndarray) -> np.ndarray:
     """Body-trivialised differential μ(E) = (T_eL_E)* dψ(E) = vee(PE − EᵀP), ``(..., 3, 3)`` → ``(..., 3)``."""
-    PE = P @ E
-    return so3.vee(PE - so3.transpose(PE))
+    lead, (P2, E2) = rows((P, M3), (E, M3))
+    out = np.empty((E2.shape[0], 3))
+    _dpsi_rows(P2, E2, out)
+    return out.reshape(lead + V3)
 
 
 def psi_hessian(P: np.ndarray, E: np.ndarray) -> np.ndarray:
@@ -92,34 +212,42 @@ def psi_hessian(P: np.ndarray, E: np.ndarray) -> np.ndarray:
 
     d²/ds² ψ(E exp sζ̂) = −tr(PE ζ̂²) and ζ̂² = ζζᵀ − |ζ|² I. At a critical point (PE symmetric) this is the Hessian
     of ψ in exponential coordinates. ``(..., 3, 3)`` → ``(..., 3, 3)``."""
-    PE = P @ E
-    S = 0.5 * (PE + so3.transpose(PE))
-    return np.trace(PE, axis1=-2, axis2=-1)[..., None, None] * np.eye(3) - S
+    lead, (P2, E2) = rows((P, M3), (E, M3))
+    out = np.empty((E2.shape[0], 9))
+    _hessian_rows(P2, E2, out)
+    return out.reshape(lead + M3)
 
 
 def error_map(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:
     """E(g, g_r) = g_r g⁻¹ = R_r Rᵀ (``errmap``), ``(..., 3, 3)``."""
-    return R_ref @ so3.transpose(R)
+    lead, (R2, Rr2) = rows((R, M3), (R_ref, M3))
+    out = np.empty((R2.shape[0], 9))
+    _error_map_rows(R2, Rr2, out)
+    return out.reshape(lead + M3)
 
 
 def error_velocity(R: np.ndarray, omega: np.ndarray, v_ref: np.ndarray) -> np.ndarray:
     """Body velocity of the error trajectory η = vee(E⁻¹Ė) = R(v_r − Ω) (step 1 of the derivation), ``(..., 3)``."""
-    return so3.matvec(R, v_ref - omega)
+    lead, (R2, w2, vr2) = rows((R, M3), (omega, V3), (v_ref, V3))
+    out = np.empty((R2.shape[0], 3))
+    _error_velocity_rows(R2, w2, vr2, out)
+    return out.reshape(lead + V3)
 
 
 def agat_lie_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
-    """The proposed law ``thm2eqn`` (see "(law)" in the module docstring): u = 𝕀⁻¹τ in body coordinates, ``(..., 3)``."""
+    """The proposed law ``thm2eqn`` (see "(law)" in the module docstring): u = 𝕀⁻¹τ in body coordinates, ``(..., 3)``.
+    Kernel: ``agat_lie_control_k``."""
     I = np.asarray(inertia, dtype=float)
-    E = error_map(R, R_ref)
-    eta = error_velocity(R, omega, v_ref)
-    w = so3.matvec(np.linalg.inv(I), -gains.kp * dpsi(gains.P, E) + so3.matvec(gains.f_diss, eta))
-    Rt = so3.transpose(R)
-    return (-so3.matvec(Rt, w) + so3.matvec(Rt, so3.connection(I, eta, eta)) + dv_ref + so3.ad(omega, v_ref)
-            - gyroscopic(I, omega))
+    lead, args = rows((gains.P, M3), (gains.f_diss, M3), (I, M3), (np.linalg.inv(I), M3), (R, M3), (omega, V3),
+                      (R_ref, M3), (v_ref, V3), (dv_ref, V3))
+    out = np.empty((args[0].shape[0], 3))
+    _control_rows(float(gains.kp), *args, out)
+    return out.reshape(lead + V3)
 
 
 def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """V = K_p ψ(E) + ½⟨η, 𝕀η⟩ (Lemma ``lem1`` for the error dynamics ``errdynlie``), shape ``(...)``."""
-    E = error_map(R, R_ref)
-    eta = error_velocity(R, omega, v_ref)
-    return gains.kp * psi(gains.P, E) + 0.5 * dot(eta, so3.matvec(inertia, eta))
+    lead, args = rows((gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
+    out = np.empty(args[0].shape[0])
+    _lyapunov_rows(float(gains.kp), *args, out)
+    return out.reshape(lead)

@@ -31,44 +31,128 @@ With u = 𝕀^♯F (``dynliegrp``; note ∇^𝔤_ξ ξ = −𝕀^♯ad*_ξ𝕀ξ
 Its own Lyapunov function (Bullo & Murray's total energy of the error): W = K_p Ψ(g, g_r) + ½⟨v_e, 𝕀 v_e⟩, with
 Ẇ = ⟨F_diss v_e, v_e⟩ ≤ 0 along the closed loop (compatibility gives d/dt Ψ = ⟨μ(e), v_e⟩).
 
-Shapes: R, R_r ``(..., 3, 3)``; Ω, v_r, v̇_r ``(..., 3)``; inertia ``(3, 3)``.
+Kernels (``*_k``, numba, per state, tuples as in pipeline.geometry.so3; 𝕀⁻¹ passed in) are the one implementation,
+the public functions their batch wrappers. Shapes of the batch API: R, R_r ``(..., 3, 3)``; Ω, v_r, v̇_r ``(..., 3)``;
+inertia ``(3, 3)``.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..geometry import so3
-from ..geometry.linalg import dot
-from .agat_lie import LieGains, dpsi, psi
+from ..geometry.so3 import M3, M_, S_, V3, load3, load9, jit, rows, rows_jit, store3, store9
+from .agat_lie import LieGains, dpsi_k, psi_k
+
+
+@jit
+def tracking_error_k(R, Rr):
+    """e = R_rᵀ R."""
+    return so3.matTmul3(Rr, R)
+
+
+@jit
+def transported_reference_k(R, Rr, v):
+    """Ad_{g⁻¹g_r} v = (Rᵀ R_r) v."""
+    return so3.matvec3(so3.matTmul3(R, Rr), v)
+
+
+@jit
+def velocity_error_k(R, w, Rr, vr):
+    """v_e = Ω − Rᵀ R_r v_r."""
+    return so3.sub3(w, transported_reference_k(R, Rr, vr))
+
+
+@jit
+def bullo_murray_control_k(kp, P, F, I, Iinv, R, w, Rr, vr, dvr):
+    """Eq. ``132`` as corrected ("(132)" in the module docstring):
+    u = 𝕀⁻¹(−K_p μ(e) + F_diss (Ω − ζ)) + ∇^𝔤_Ω ζ + ζ × Ω + Rᵀ R_r v̇_r,  e = R_rᵀR, ζ = Rᵀ R_r v_r."""
+    M = so3.matTmul3(R, Rr)  # Rᵀ R_r = eᵀ
+    e = tracking_error_k(R, Rr)
+    zeta = so3.matvec3(M, vr)
+    ve = so3.sub3(w, zeta)
+    pd = so3.matvec3(Iinv, so3.add3(so3.scale3(-kp, dpsi_k(P, e)), so3.matvec3(F, ve)))
+    ff = so3.add3(so3.add3(so3.connection_k(I, Iinv, w, zeta), so3.cross3(zeta, w)), so3.matvec3(M, dvr))
+    return so3.add3(pd, ff)
+
+
+@jit
+def lyapunov_k(kp, P, I, R, w, Rr, vr):
+    """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩."""
+    ve = velocity_error_k(R, w, Rr, vr)
+    return kp * psi_k(P, tracking_error_k(R, Rr)) + 0.5 * so3.dot3(ve, so3.matvec3(I, ve))
+
+
+@rows_jit(M_, M_, M_)
+def _tracking_error_rows(R, Rr, out):
+    for n in range(R.shape[0]):
+        store9(out[n], 0, tracking_error_k(load9(R[n], 0), load9(Rr[n], 0)))
+
+
+@rows_jit(M_, M_, M_, M_)
+def _transported_rows(R, Rr, v, out):
+    for n in range(R.shape[0]):
+        store3(out[n], 0, transported_reference_k(load9(R[n], 0), load9(Rr[n], 0), load3(v[n], 0)))
+
+
+@rows_jit(M_, M_, M_, M_, M_)
+def _velocity_error_rows(R, w, Rr, vr, out):
+    for n in range(R.shape[0]):
+        store3(out[n], 0, velocity_error_k(load9(R[n], 0), load3(w[n], 0), load9(Rr[n], 0), load3(vr[n], 0)))
+
+
+@rows_jit("float64", M_, M_, M_, M_, M_, M_, M_, M_, M_, M_)
+def _control_rows(kp, P, F, I, Iinv, R, w, Rr, vr, dvr, out):
+    for n in range(R.shape[0]):
+        store3(out[n], 0, bullo_murray_control_k(kp, load9(P[n], 0), load9(F[n], 0), load9(I[n], 0),
+                                                 load9(Iinv[n], 0), load9(R[n], 0), load3(w[n], 0), load9(Rr[n], 0),
+                                                 load3(vr[n], 0), load3(dvr[n], 0)))
+
+
+@rows_jit("float64", M_, M_, M_, M_, M_, M_, S_)
+def _lyapunov_rows(kp, P, I, R, w, Rr, vr, out):
+    for n in range(R.shape[0]):
+        out[n] = lyapunov_k(kp, load9(P[n], 0), load9(I[n], 0), load9(R[n], 0), load3(w[n], 0), load9(Rr[n], 0),
+                            load3(vr[n], 0))
 
 
 def tracking_error(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:
     """e = g_r⁻¹ g = R_rᵀ R (the argument of Ψ in ``132``), ``(..., 3, 3)``."""
-    return so3.transpose(R_ref) @ R
+    lead, (R2, Rr2) = rows((R, M3), (R_ref, M3))
+    out = np.empty((R2.shape[0], 9))
+    _tracking_error_rows(R2, Rr2, out)
+    return out.reshape(lead + M3)
 
 
 def transported_reference(R: np.ndarray, R_ref: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Ad_{g⁻¹g_r} v = Rᵀ R_r v (the compatible transport, body coordinates at g), ``(..., 3)``."""
-    return so3.matvec(so3.transpose(R) @ R_ref, v)
+    lead, (R2, Rr2, v2) = rows((R, M3), (R_ref, M3), (v, V3))
+    out = np.empty((R2.shape[0], 3))
+    _transported_rows(R2, Rr2, v2, out)
+    return out.reshape(lead + V3)
 
 
 def velocity_error(R, omega, R_ref, v_ref) -> np.ndarray:
     """v_e = Ω − Ad_{g⁻¹g_r} v_r, ``(..., 3)``."""
-    return omega - transported_reference(R, R_ref, v_ref)
+    lead, (R2, w2, Rr2, vr2) = rows((R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
+    out = np.empty((R2.shape[0], 3))
+    _velocity_error_rows(R2, w2, Rr2, vr2, out)
+    return out.reshape(lead + V3)
 
 
 def bullo_murray_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
-    """Eq. ``132`` as corrected above ("(132)" in the module docstring): u = 𝕀⁻¹τ, ``(..., 3)``."""
+    """Eq. ``132`` as corrected above ("(132)" in the module docstring): u = 𝕀⁻¹τ, ``(..., 3)``.
+    Kernel: ``bullo_murray_control_k``."""
     I = np.asarray(inertia, dtype=float)
-    e = tracking_error(R, R_ref)
-    zeta = transported_reference(R, R_ref, v_ref)
-    ve = omega - zeta
-    pd = so3.matvec(np.linalg.inv(I), -gains.kp * dpsi(gains.P, e) + so3.matvec(gains.f_diss, ve))
-    ff = so3.connection(I, omega, zeta) + so3.ad(zeta, omega) + transported_reference(R, R_ref, dv_ref)
-    return pd + ff
+    lead, args = rows((gains.P, M3), (gains.f_diss, M3), (I, M3), (np.linalg.inv(I), M3), (R, M3), (omega, V3),
+                      (R_ref, M3), (v_ref, V3), (dv_ref, V3))
+    out = np.empty((args[0].shape[0], 3))
+    _control_rows(float(gains.kp), *args, out)
+    return out.reshape(lead + V3)
 
 
 def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩ (Bullo–Murray's error energy), shape ``(...)``."""
-    ve = velocity_error(R, omega, R_ref, v_ref)
-    return gains.kp * psi(gains.P, tracking_error(R, R_ref)) + 0.5 * dot(ve, so3.matvec(inertia, ve))
+    lead, args = rows((gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
+    out = np.empty(args[0].shape[0])
+    _lyapunov_rows(float(gains.kp), *args, out)
+    return out.reshape(lead)

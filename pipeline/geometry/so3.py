@@ -10,37 +10,393 @@ Conventions (fixed here, used by every SO(3) module):
 * Ad_R ω = R ω (Ad_R ω̂ = R ω̂ Rᵀ); the body velocity of a curve R(t) is Ω = vee(Rᵀ Ṙ) (left trivialisation).
 * Body-trivialised covector of a function f at R: μ with ⟨μ, ζ⟩ = d/ds f(R exp(s ζ̂))|₀.
 
-All functions broadcast over leading batch axes: vectors ``(..., 3)``, matrices ``(..., 3, 3)``.
+Two layers (one source of truth):
+
+* **Per-state kernels** (``numba.njit(cache=True)``, no fastmath, never raising): the ``*3`` small-algebra helpers and
+  the ``*_k`` group kernels work on float *tuples* — a 3-vector is a 3-tuple, a 3×3 matrix a row-major 9-tuple
+  (A[i, j] = A[3i + j], the layout of the SO(3) state vector) — and return tuples, so they allocate nothing and
+  compose inside other kernels (``pipeline.control.so3_loop``). ``load3``/``load9`` read a tuple from a 1-D float64
+  array at an offset, ``store3``/``store9`` write one back. ``nearest_rotation_k`` is the exception: it works in place
+  on a 1-D array (LAPACK's SVD needs a small work array).
+* **Batch wrappers** (the public names below, unchanged): broadcast over leading batch axes — vectors ``(..., 3)``,
+  matrices ``(..., 3, 3)`` — flatten them and loop the kernel in a compiled loop.
 """
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from .linalg import dot
+import numba
+import numpy as np
 
 SMALL_ANGLE = 1e-4
 """Below this angle exp/log use Taylor series of sin θ/θ, (1 − cos θ)/θ², θ/sin θ."""
 NEAR_PI = 1e-2
 """Within this of π, log takes the axis from the symmetric part of R (the skew part vanishes at π)."""
 
+jit = numba.njit(cache=True)
+
+M_ = "float64[:, ::1]"
+"""numba type of a flattened batch (rows of 3 or 9, C-contiguous); the row loops are compiled eagerly for it (at
+import, or loaded from numba's cache) so the first call does not pay for compilation."""
+S_ = "float64[::1]"
+
+
+def rows_jit(*types: str):
+    """Eager ``njit(cache=True)`` for a row loop ``(args...) -> None`` with the given numba argument types."""
+    return numba.njit(f"void({', '.join(types)})", cache=True)
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# Small algebra on tuples: 3-vectors (a0, a1, a2), 3×3 matrices row-major (A00, A01, A02, A10, ..., A22).
+# --------------------------------------------------------------------------------------------------------------------
+
+@jit
+def load3(a, i):
+    """(a[i], a[i+1], a[i+2]) from a 1-D array."""
+    return (a[i], a[i + 1], a[i + 2])
+
+
+@jit
+def load9(a, i):
+    """The row-major 9-tuple a[i:i+9] from a 1-D array."""
+    return (a[i], a[i + 1], a[i + 2], a[i + 3], a[i + 4], a[i + 5], a[i + 6], a[i + 7], a[i + 8])
+
+
+@jit
+def store3(out, i, v):
+    out[i] = v[0]
+    out[i + 1] = v[1]
+    out[i + 2] = v[2]
+
+
+@jit
+def store9(out, i, A):
+    for k in range(9):
+        out[i + k] = A[k]
+
+
+@jit
+def add3(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+@jit
+def sub3(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+@jit
+def scale3(s, a):
+    return (s * a[0], s * a[1], s * a[2])
+
+
+@jit
+def dot3(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@jit
+def norm3(a):
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+@jit
+def cross3(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@jit
+def matvec3(A, v):
+    """A v."""
+    return (A[0] * v[0] + A[1] * v[1] + A[2] * v[2],
+            A[3] * v[0] + A[4] * v[1] + A[5] * v[2],
+            A[6] * v[0] + A[7] * v[1] + A[8] * v[2])
+
+
+@jit
+def matTvec3(A, v):
+    """Aᵀ v."""
+    return (A[0] * v[0] + A[3] * v[1] + A[6] * v[2],
+            A[1] * v[0] + A[4] * v[1] + A[7] * v[2],
+            A[2] * v[0] + A[5] * v[1] + A[8] * v[2])
+
+
+@jit
+def matmul3(A, B):
+    """A B."""
+    return (A[0] * B[0] + A[1] * B[3] + A[2] * B[6], A[0] * B[1] + A[1] * B[4] + A[2] * B[7],
+            A[0] * B[2] + A[1] * B[5] + A[2] * B[8],
+            A[3] * B[0] + A[4] * B[3] + A[5] * B[6], A[3] * B[1] + A[4] * B[4] + A[5] * B[7],
+            A[3] * B[2] + A[4] * B[5] + A[5] * B[8],
+            A[6] * B[0] + A[7] * B[3] + A[8] * B[6], A[6] * B[1] + A[7] * B[4] + A[8] * B[7],
+            A[6] * B[2] + A[7] * B[5] + A[8] * B[8])
+
+
+@jit
+def matTmul3(A, B):
+    """Aᵀ B."""
+    return (A[0] * B[0] + A[3] * B[3] + A[6] * B[6], A[0] * B[1] + A[3] * B[4] + A[6] * B[7],
+            A[0] * B[2] + A[3] * B[5] + A[6] * B[8],
+            A[1] * B[0] + A[4] * B[3] + A[7] * B[6], A[1] * B[1] + A[4] * B[4] + A[7] * B[7],
+            A[1] * B[2] + A[4] * B[5] + A[7] * B[8],
+            A[2] * B[0] + A[5] * B[3] + A[8] * B[6], A[2] * B[1] + A[5] * B[4] + A[8] * B[7],
+            A[2] * B[2] + A[5] * B[5] + A[8] * B[8])
+
+
+@jit
+def matmulT3(A, B):
+    """A Bᵀ."""
+    return (A[0] * B[0] + A[1] * B[1] + A[2] * B[2], A[0] * B[3] + A[1] * B[4] + A[2] * B[5],
+            A[0] * B[6] + A[1] * B[7] + A[2] * B[8],
+            A[3] * B[0] + A[4] * B[1] + A[5] * B[2], A[3] * B[3] + A[4] * B[4] + A[5] * B[5],
+            A[3] * B[6] + A[4] * B[7] + A[5] * B[8],
+            A[6] * B[0] + A[7] * B[1] + A[8] * B[2], A[6] * B[3] + A[7] * B[4] + A[8] * B[5],
+            A[6] * B[6] + A[7] * B[7] + A[8] * B[8])
+
+
+@jit
+def trace3(A):
+    return A[0] + A[4] + A[8]
+
+
+@jit
+def det3(A):
+    return (A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6])
+            + A[2] * (A[3] * A[7] - A[4] * A[6]))
+
+
+@jit
+def hat3(w):
+    """ω̂ with ω̂ v = ω × v."""
+    return (0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0)
+
+
+@jit
+def vee3(W):
+    """vee of the skew part (W − Wᵀ)/2."""
+    return (0.5 * (W[7] - W[5]), 0.5 * (W[2] - W[6]), 0.5 * (W[3] - W[1]))
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# Group kernels (tuples in, tuples out).
+# --------------------------------------------------------------------------------------------------------------------
+
+@jit
+def exp_k(w):
+    """Rodrigues: exp(ω̂) = I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂², θ = |ω|, with ω̂² = ωωᵀ − θ² I.
+    Series for θ < SMALL_ANGLE (error O(θ⁶) relative)."""
+    x, y, z = w[0], w[1], w[2]
+    th2 = x * x + y * y + z * z
+    th = math.sqrt(th2)
+    if th < SMALL_ANGLE:
+        a = 1.0 - th2 / 6.0 + th2 * th2 / 120.0
+        b = 0.5 - th2 / 24.0 + th2 * th2 / 720.0
+    else:
+        a = math.sin(th) / th
+        b = (1.0 - math.cos(th)) / (th * th)
+    return (1.0 - b * (y * y + z * z), -a * z + b * x * y, a * y + b * x * z,
+            a * z + b * x * y, 1.0 - b * (x * x + z * z), -a * x + b * y * z,
+            -a * y + b * x * z, a * x + b * y * z, 1.0 - b * (x * x + y * y))
+
+
+@jit
+def rotation_angle_k(R):
+    """θ = atan2(|vee(R − Rᵀ)|, tr R − 1) ∈ [0, π]: |vee(R − Rᵀ)| = 2 sin θ, tr R − 1 = 2 cos θ."""
+    s0, s1, s2 = R[7] - R[5], R[2] - R[6], R[3] - R[1]
+    return math.atan2(math.sqrt(s0 * s0 + s1 * s1 + s2 * s2), R[0] + R[4] + R[8] - 1.0)
+
+
+@jit
+def log_k(R):
+    """The principal logarithm ω, |ω| = θ ∈ [0, π] (see ``log``)."""
+    th = rotation_angle_k(R)
+    v = vee3(R)  # = sin θ · k
+    if th > math.pi - NEAR_PI:
+        # (R + Rᵀ)/2 = cos θ I + (1 − cos θ) k kᵀ: the column of k kᵀ with the largest diagonal entry gives k.
+        c = math.cos(th)
+        d = 1.0 - c
+        kk = (R[0] - c) / d, 0.5 * (R[1] + R[3]) / d, 0.5 * (R[2] + R[6]) / d, \
+            0.5 * (R[3] + R[1]) / d, (R[4] - c) / d, 0.5 * (R[5] + R[7]) / d, \
+            0.5 * (R[6] + R[2]) / d, 0.5 * (R[7] + R[5]) / d, (R[8] - c) / d
+        j = 0
+        if kk[4] > kk[0]:
+            j = 1
+        if kk[8] > kk[4 * j]:
+            j = 2
+        kj = math.sqrt(max(kk[4 * j], 1e-300))
+        k = (kk[j] / kj, kk[3 + j] / kj, kk[6 + j] / kj)
+        k = scale3(1.0 / norm3(k), k)
+        sgn = -1.0 if dot3(k, v) < 0 else 1.0
+        return scale3(sgn * th, k)
+    if th < SMALL_ANGLE:
+        factor = 1.0 + th * th / 6.0 + 7.0 * th**4 / 360.0
+    else:
+        s = math.sin(th)
+        factor = th / s if s != 0 else 1.0
+    return scale3(factor, v)
+
+
+@jit
+def connection_k(I, Iinv, eta, nu):
+    """∇^𝔤_η ν = ½ [η, ν] − ½ 𝕀^♯ (ad*_η 𝕀ν + ad*_ν 𝕀η) (``eq:60``), with ad*_ω μ = μ × ω."""
+    s = add3(cross3(matvec3(I, nu), eta), cross3(matvec3(I, eta), nu))
+    return sub3(scale3(0.5, cross3(eta, nu)), scale3(0.5, matvec3(Iinv, s)))
+
+
+@jit
+def orthogonality_defect_k(R):
+    """‖RᵀR − I‖_F."""
+    G = matTmul3(R, R)
+    acc = 0.0
+    for k in range(9):
+        d = G[k] - (1.0 if k % 4 == 0 else 0.0)
+        acc += d * d
+    return math.sqrt(acc)
+
+
+@jit
+def nearest_rotation_k(a, i):
+    """In place on the 1-D array ``a``: the row-major 3×3 block a[i:i+9] replaced by its nearest rotation
+    U diag(1, 1, det(UVᵀ)) Vᵀ (SVD A = U Σ Vᵀ). Allocates one 3×3 work array (LAPACK). Non-finite input gives a
+    non-finite result (no exception)."""
+    A = np.empty((3, 3))
+    finite = True
+    for k in range(9):
+        A[k // 3, k % 3] = a[i + k]
+        if not math.isfinite(a[i + k]):
+            finite = False
+    if not finite:
+        for k in range(9):
+            a[i + k] = math.nan
+        return
+    U, _, Vt = np.linalg.svd(A)
+    # det(U Vᵀ) = det U · det Vᵀ (each ±1)
+    dU = (U[0, 0] * (U[1, 1] * U[2, 2] - U[1, 2] * U[2, 1]) - U[0, 1] * (U[1, 0] * U[2, 2] - U[1, 2] * U[2, 0])
+          + U[0, 2] * (U[1, 0] * U[2, 1] - U[1, 1] * U[2, 0]))
+    dV = (Vt[0, 0] * (Vt[1, 1] * Vt[2, 2] - Vt[1, 2] * Vt[2, 1]) - Vt[0, 1] * (Vt[1, 0] * Vt[2, 2] - Vt[1, 2] * Vt[2, 0])
+          + Vt[0, 2] * (Vt[1, 0] * Vt[2, 1] - Vt[1, 1] * Vt[2, 0]))
+    d = dU * dV
+    d = 1.0 if d >= 0 else -1.0
+    for r in range(3):
+        for c in range(3):
+            a[i + 3 * r + c] = U[r, 0] * Vt[0, c] + U[r, 1] * Vt[1, c] + d * U[r, 2] * Vt[2, c]
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# Batch plumbing: broadcast leading axes, flatten to rows of 3 or 9.
+# --------------------------------------------------------------------------------------------------------------------
+
+def _core(a, core: tuple) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    if a.shape[a.ndim - len(core):] != core or a.ndim < len(core):
+        raise ValueError(f"expected an array of shape (..., {', '.join(map(str, core))}), got {a.shape}")
+    return a
+
+
+def rows(*args) -> tuple:
+    """``rows((a, core_a), (b, core_b), ...)`` → (lead, [a2, b2, ...]): the broadcast leading shape and each argument
+    broadcast to it and flattened to a C-contiguous ``(n, prod(core))`` float64 array (core ``(3,)`` or ``(3, 3)``)."""
+    arrs = [_core(a, core) for a, core in args]
+    lead = np.broadcast_shapes(*(a.shape[:a.ndim - len(core)] for a, (_, core) in zip(arrs, args)))
+    n = int(np.prod(lead, dtype=np.int64))
+    flat = []
+    for a, (_, core) in zip(arrs, args):
+        b = np.ascontiguousarray(a if a.shape == lead + core else np.broadcast_to(a, lead + core))
+        if not b.flags.writeable:  # broadcast views and read-only inputs: the compiled loops take writable arrays
+            b = b.copy()
+        flat.append(b.reshape(n, int(np.prod(core))))
+    return lead, flat
+
+
+V3, M3 = (3,), (3, 3)
+
+
+@rows_jit(M_, M_)
+def _hat_rows(w, out):
+    for n in range(w.shape[0]):
+        store9(out[n], 0, hat3(load3(w[n], 0)))
+
+
+@rows_jit(M_, M_)
+def _vee_rows(W, out):
+    for n in range(W.shape[0]):
+        store3(out[n], 0, vee3(load9(W[n], 0)))
+
+
+@rows_jit(M_, M_, M_)
+def _matvec_rows(A, v, out):
+    for n in range(A.shape[0]):
+        store3(out[n], 0, matvec3(load9(A[n], 0), load3(v[n], 0)))
+
+
+@rows_jit(M_, M_)
+def _exp_rows(w, out):
+    for n in range(w.shape[0]):
+        store9(out[n], 0, exp_k(load3(w[n], 0)))
+
+
+@rows_jit(M_, S_)
+def _angle_rows(R, out):
+    for n in range(R.shape[0]):
+        out[n] = rotation_angle_k(load9(R[n], 0))
+
+
+@rows_jit(M_, M_)
+def _log_rows(R, out):
+    for n in range(R.shape[0]):
+        store3(out[n], 0, log_k(load9(R[n], 0)))
+
+
+@rows_jit(M_, M_, M_)
+def _cross_rows(a, b, out):
+    for n in range(a.shape[0]):
+        store3(out[n], 0, cross3(load3(a[n], 0), load3(b[n], 0)))
+
+
+@rows_jit(M_, M_, M_, M_, M_)
+def _connection_rows(I, Iinv, eta, nu, out):
+    for n in range(eta.shape[0]):
+        store3(out[n], 0, connection_k(load9(I[n], 0), load9(Iinv[n], 0), load3(eta[n], 0), load3(nu[n], 0)))
+
+
+@rows_jit(M_)
+def _nearest_rows(A):
+    for n in range(A.shape[0]):
+        nearest_rotation_k(A[n], 0)
+
+
+@rows_jit(M_, S_)
+def _defect_rows(R, out):
+    for n in range(R.shape[0]):
+        out[n] = orthogonality_defect_k(load9(R[n], 0))
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# Public batch API.
+# --------------------------------------------------------------------------------------------------------------------
 
 def hat(w: np.ndarray) -> np.ndarray:
     """ω ``(..., 3)`` → ω̂ ``(..., 3, 3)`` with ω̂ v = ω × v."""
-    w = np.asarray(w, dtype=float)
-    z = np.zeros(w.shape[:-1])
-    x, y, zz = w[..., 0], w[..., 1], w[..., 2]
-    return np.stack([np.stack([z, -zz, y], -1), np.stack([zz, z, -x], -1), np.stack([-y, x, z], -1)], -2)
+    lead, (w2,) = rows((w, V3))
+    out = np.empty((w2.shape[0], 9))
+    _hat_rows(w2, out)
+    return out.reshape(lead + M3)
 
 
 def vee(W: np.ndarray) -> np.ndarray:
     """ω̂ ``(..., 3, 3)`` → ω ``(..., 3)``; for a non-skew W, the vee of its skew part (W − Wᵀ)/2."""
-    W = np.asarray(W, dtype=float)
-    return 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0], W[..., 1, 0] - W[..., 0, 1]], -1)
+    lead, (W2,) = rows((W, M3))
+    out = np.empty((W2.shape[0], 3))
+    _vee_rows(W2, out)
+    return out.reshape(lead + V3)
 
 
 def matvec(A: np.ndarray, v: np.ndarray) -> np.ndarray:
     """A v for stacks: ``(..., 3, 3)``, ``(..., 3)`` → ``(..., 3)``."""
-    return np.einsum("...ij,...j->...i", A, v)
+    lead, (A2, v2) = rows((A, M3), (v, V3))
+    out = np.empty((v2.shape[0], 3))
+    _matvec_rows(A2, v2, out)
+    return out.reshape(lead + V3)
 
 
 def transpose(A: np.ndarray) -> np.ndarray:
@@ -51,25 +407,20 @@ def exp(w: np.ndarray) -> np.ndarray:
     """Rodrigues: exp(ω̂) = I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂², θ = |ω|. ``(..., 3)`` → ``(..., 3, 3)``.
 
     Series for θ < SMALL_ANGLE (error O(θ⁶) relative)."""
-    w = np.asarray(w, dtype=float)
-    th2 = dot(w, w)
-    th = np.sqrt(th2)
-    small = th < SMALL_ANGLE
-    ths = np.where(small, 1.0, th)
-    a = np.where(small, 1.0 - th2 / 6.0 + th2**2 / 120.0, np.sin(ths) / ths)
-    b = np.where(small, 0.5 - th2 / 24.0 + th2**2 / 720.0, (1.0 - np.cos(ths)) / ths**2)
-    W = hat(w)
-    return np.eye(3) + a[..., None, None] * W + b[..., None, None] * (W @ W)
+    lead, (w2,) = rows((w, V3))
+    out = np.empty((w2.shape[0], 9))
+    _exp_rows(w2, out)
+    return out.reshape(lead + M3)
 
 
 def rotation_angle(R: np.ndarray) -> np.ndarray:
     """θ ∈ [0, π] of a rotation, θ = atan2(|vee(R − Rᵀ)|, tr R − 1) (accurate at 0 and at π). ``(..., 3, 3)`` → ``(...)``.
 
     |vee(R − Rᵀ)| = 2 sin θ and tr R − 1 = 2 cos θ; the atan2 form avoids arccos's loss of accuracy near 0 and π."""
-    R = np.asarray(R, dtype=float)
-    s = np.linalg.norm(2.0 * vee(R), axis=-1)
-    c = np.trace(R, axis1=-2, axis2=-1) - 1.0
-    return np.arctan2(s, c)
+    lead, (R2,) = rows((R, M3))
+    out = np.empty(R2.shape[0])
+    _angle_rows(R2, out)
+    return out.reshape(lead)
 
 
 def log(R: np.ndarray) -> np.ndarray:
@@ -80,29 +431,10 @@ def log(R: np.ndarray) -> np.ndarray:
     (the column with the largest diagonal entry of k kᵀ), its sign from the skew part, and ω = θ k. At θ = π exactly
     both ±πk are logarithms; the sign convention then is that of the chosen column.
     """
-    R = np.asarray(R, dtype=float)
-    th = rotation_angle(R)
-    v = vee(R)  # = sin θ · k
-    small = th < SMALL_ANGLE
-    sin_th = np.sin(th)
-    safe = np.where(small | (sin_th == 0), 1.0, sin_th)
-    factor = np.where(small, 1.0 + th**2 / 6.0 + 7.0 * th**4 / 360.0, th / safe)
-    w = factor[..., None] * v
-    near_pi = th > np.pi - NEAR_PI
-    if np.any(near_pi):
-        S = 0.5 * (R + transpose(R))
-        c = np.cos(th)
-        kk = (S - c[..., None, None] * np.eye(3)) / (1.0 - c)[..., None, None]
-        diag = np.diagonal(kk, axis1=-2, axis2=-1)
-        j = np.argmax(diag, axis=-1)
-        col = np.take_along_axis(kk, j[..., None, None], axis=-1)[..., 0]  # kk[..., :, j] = k k_j
-        kj = np.sqrt(np.maximum(np.take_along_axis(diag, j[..., None], axis=-1), 1e-300))
-        k = col / kj
-        k = k / np.linalg.norm(k, axis=-1, keepdims=True)
-        sgn = np.where(dot(k, v) < 0, -1.0, 1.0)
-        w_pi = (sgn * th)[..., None] * k
-        w = np.where(near_pi[..., None], w_pi, w)
-    return w
+    lead, (R2,) = rows((R, M3))
+    out = np.empty((R2.shape[0], 3))
+    _log_rows(R2, out)
+    return out.reshape(lead + V3)
 
 
 def Ad(R: np.ndarray) -> np.ndarray:
@@ -112,12 +444,15 @@ def Ad(R: np.ndarray) -> np.ndarray:
 
 def ad(w: np.ndarray, v: np.ndarray) -> np.ndarray:
     """ad_ω ν = [ω, ν] = ω × ν. ``(..., 3)``."""
-    return np.cross(w, v)
+    lead, (w2, v2) = rows((w, V3), (v, V3))
+    out = np.empty((w2.shape[0], 3))
+    _cross_rows(w2, v2, out)
+    return out.reshape(lead + V3)
 
 
 def ad_star(w: np.ndarray, mu: np.ndarray) -> np.ndarray:
     """ad*_ω μ = μ × ω (the transpose of ad_ω under the dot-product pairing; see the module docstring). ``(..., 3)``."""
-    return np.cross(mu, w)
+    return ad(mu, w)
 
 
 def connection(inertia: np.ndarray, eta: np.ndarray, nu: np.ndarray) -> np.ndarray:
@@ -125,29 +460,30 @@ def connection(inertia: np.ndarray, eta: np.ndarray, nu: np.ndarray) -> np.ndarr
 
         ∇^𝔤_η ν = ½ [η, ν] − ½ 𝕀^♯ ( ad*_η 𝕀ν + ad*_ν 𝕀η ).
 
-    ``inertia`` ``(3, 3)`` (symmetric positive definite), η, ν ``(..., 3)`` → ``(..., 3)``."""
-    I = np.asarray(inertia, dtype=float)
-    Ieta, Inu = matvec(I, eta), matvec(I, nu)
-    s = ad_star(eta, Inu) + ad_star(nu, Ieta)
-    return 0.5 * ad(eta, nu) - 0.5 * matvec(np.linalg.inv(I), s)
+    ``inertia`` ``(3, 3)`` (symmetric positive definite), η, ν ``(..., 3)`` → ``(..., 3)``. Kernel: ``connection_k``."""
+    I = _core(inertia, M3)
+    lead, (I2, Iinv2, e2, n2) = rows((I, M3), (np.linalg.inv(I), M3), (eta, V3), (nu, V3))
+    out = np.empty((e2.shape[0], 3))
+    _connection_rows(I2, Iinv2, e2, n2, out)
+    return out.reshape(lead + V3)
 
 
 def nearest_rotation(A: np.ndarray) -> np.ndarray:
     """The rotation nearest to A in the Frobenius norm: U diag(1, 1, det(UVᵀ)) Vᵀ from A = U Σ Vᵀ (polar factor with
     det +1). ``(..., 3, 3)`` → ``(..., 3, 3)``. For det A < 0 the result is the nearest *rotation*, not the nearest
-    orthogonal matrix (callers that must refuse reflections check det A first)."""
-    U, _, Vt = np.linalg.svd(np.asarray(A, dtype=float))
-    d = np.sign(np.linalg.det(U @ Vt))
-    d = np.where(d == 0, 1.0, d)
-    D = np.ones(U.shape[:-1])
-    D[..., -1] = d
-    return (U * D[..., None, :]) @ Vt
+    orthogonal matrix (callers that must refuse reflections check det A first). Kernel: ``nearest_rotation_k``."""
+    lead, (A2,) = rows((A, M3))
+    A2 = A2.copy()
+    _nearest_rows(A2)
+    return A2.reshape(lead + M3)
 
 
 def orthogonality_defect(R: np.ndarray) -> np.ndarray:
     """‖RᵀR − I‖_F, shape ``(...)`` (the drift of an integrated rotation)."""
-    R = np.asarray(R, dtype=float)
-    return np.linalg.norm(transpose(R) @ R - np.eye(3), axis=(-2, -1))
+    lead, (R2,) = rows((R, M3))
+    out = np.empty(R2.shape[0])
+    _defect_rows(R2, out)
+    return out.reshape(lead)
 
 
 def random_rotation(rng: np.random.Generator, shape: tuple = ()) -> np.ndarray:
