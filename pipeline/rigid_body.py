@@ -33,8 +33,11 @@ def angular_acceleration_k(I, Iinv, w, u):
 
 @jit
 def attitude_rate_k(R, w):
-    """Ṙ = R Ω̂ (``dynliegrp`` first line)."""
-    return so3.matmul3(R, so3.hat3(w))
+    """Ṙ = R Ω̂ (``dynliegrp`` first line): row i of RΩ̂ is r_i Ω̂ = r_i × Ω (r_i the rows of R)."""
+    a = so3.cross3((R[0], R[1], R[2]), w)
+    b = so3.cross3((R[3], R[4], R[5]), w)
+    c = so3.cross3((R[6], R[7], R[8]), w)
+    return (a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2])
 
 
 @jit

@@ -254,32 +254,77 @@ def orthogonality_defect_k(R):
     return math.sqrt(acc)
 
 
+POLAR_MAX_ITER = 30
+"""Newton iterations tried by ``nearest_rotation_k`` before it falls back to the SVD."""
+POLAR_STEP_TOL = 1e-10
+"""Newton stops after the step whose max-entry change is ≤ this: by quadratic convergence (error after a step ≈ half
+the square of that step) the iterate is then at rounding level."""
+
+
 @jit
-def nearest_rotation_k(a, i):
-    """In place on the 1-D array ``a``: the row-major 3×3 block a[i:i+9] replaced by its nearest rotation
-    U diag(1, 1, det(UVᵀ)) Vᵀ (SVD A = U Σ Vᵀ). Allocates one 3×3 work array (LAPACK). Non-finite input gives a
-    non-finite result (no exception)."""
+def inv_transpose_k(A):
+    """A⁻ᵀ = cof(A)/det(A) (cofactor matrix over the determinant)."""
+    c0 = A[4] * A[8] - A[5] * A[7]
+    c1 = A[5] * A[6] - A[3] * A[8]
+    c2 = A[3] * A[7] - A[4] * A[6]
+    d = A[0] * c0 + A[1] * c1 + A[2] * c2
+    c3 = A[2] * A[7] - A[1] * A[8]
+    c4 = A[0] * A[8] - A[2] * A[6]
+    c5 = A[1] * A[6] - A[0] * A[7]
+    c6 = A[1] * A[5] - A[2] * A[4]
+    c7 = A[2] * A[3] - A[0] * A[5]
+    c8 = A[0] * A[4] - A[1] * A[3]
+    return (c0 / d, c1 / d, c2 / d, c3 / d, c4 / d, c5 / d, c6 / d, c7 / d, c8 / d)
+
+
+@jit
+def _nearest_rotation_svd(a, i):
     A = np.empty((3, 3))
-    finite = True
     for k in range(9):
         A[k // 3, k % 3] = a[i + k]
-        if not math.isfinite(a[i + k]):
-            finite = False
-    if not finite:
-        for k in range(9):
-            a[i + k] = math.nan
-        return
     U, _, Vt = np.linalg.svd(A)
     # det(U Vᵀ) = det U · det Vᵀ (each ±1)
     dU = (U[0, 0] * (U[1, 1] * U[2, 2] - U[1, 2] * U[2, 1]) - U[0, 1] * (U[1, 0] * U[2, 2] - U[1, 2] * U[2, 0])
           + U[0, 2] * (U[1, 0] * U[2, 1] - U[1, 1] * U[2, 0]))
     dV = (Vt[0, 0] * (Vt[1, 1] * Vt[2, 2] - Vt[1, 2] * Vt[2, 1]) - Vt[0, 1] * (Vt[1, 0] * Vt[2, 2] - Vt[1, 2] * Vt[2, 0])
           + Vt[0, 2] * (Vt[1, 0] * Vt[2, 1] - Vt[1, 1] * Vt[2, 0]))
-    d = dU * dV
-    d = 1.0 if d >= 0 else -1.0
+    d = 1.0 if dU * dV >= 0 else -1.0
     for r in range(3):
         for c in range(3):
             a[i + 3 * r + c] = U[r, 0] * Vt[0, c] + U[r, 1] * Vt[1, c] + d * U[r, 2] * Vt[2, c]
+
+
+@jit
+def nearest_rotation_k(a, i):
+    """In place on the 1-D array ``a``: the row-major 3×3 block A = a[i:i+9] replaced by its nearest rotation
+    U diag(1, 1, det(UVᵀ)) Vᵀ (SVD A = U Σ Vᵀ). Non-finite input gives NaN (no exception).
+
+    For det A > 0 the nearest rotation is the orthogonal polar factor of A, computed allocation-free by Newton's
+    iteration X ← (X + X⁻ᵀ)/2 from X = A (quadratic convergence; 1–3 steps for the integrator's ~1e-10 drift). If
+    det A ≤ 0 or Newton has not converged after POLAR_MAX_ITER steps, LAPACK's SVD (one small work array)."""
+    finite = True
+    for k in range(9):
+        if not math.isfinite(a[i + k]):
+            finite = False
+    if not finite:
+        for k in range(9):
+            a[i + k] = math.nan
+        return
+    X = load9(a, i)
+    if det3(X) > 0.0:
+        for _ in range(POLAR_MAX_ITER):
+            Y = inv_transpose_k(X)
+            step = 0.0
+            Z = X
+            X = (0.5 * (Z[0] + Y[0]), 0.5 * (Z[1] + Y[1]), 0.5 * (Z[2] + Y[2]), 0.5 * (Z[3] + Y[3]),
+                 0.5 * (Z[4] + Y[4]), 0.5 * (Z[5] + Y[5]), 0.5 * (Z[6] + Y[6]), 0.5 * (Z[7] + Y[7]),
+                 0.5 * (Z[8] + Y[8]))
+            for k in range(9):
+                step = max(step, abs(X[k] - Z[k]))
+            if step <= POLAR_STEP_TOL:
+                store9(a, i, X)
+                return
+    _nearest_rotation_svd(a, i)
 
 
 # --------------------------------------------------------------------------------------------------------------------
