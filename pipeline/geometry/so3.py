@@ -17,7 +17,7 @@ Two layers (one source of truth):
   (A[i, j] = A[3i + j], the layout of the SO(3) state vector) — and return tuples, so they allocate nothing and
   compose inside other kernels (``pipeline.control.so3_loop``). ``load3``/``load9`` read a tuple from a 1-D float64
   array at an offset, ``store3``/``store9`` write one back. ``nearest_rotation_k`` is the exception: it works in place
-  on a 1-D array (LAPACK's SVD needs a small work array).
+  on a 1-D array (allocation-free Newton polar iteration; LAPACK's SVD, with small work arrays, only as a fallback).
 * **Batch wrappers** (the public names below, unchanged): broadcast over leading batch axes — vectors ``(..., 3)``,
   matrices ``(..., 3, 3)`` — flatten them and loop the kernel in a compiled loop.
 """
@@ -284,10 +284,8 @@ def _nearest_rotation_svd(a, i):
         A[k // 3, k % 3] = a[i + k]
     U, _, Vt = np.linalg.svd(A)
     # det(U Vᵀ) = det U · det Vᵀ (each ±1)
-    dU = (U[0, 0] * (U[1, 1] * U[2, 2] - U[1, 2] * U[2, 1]) - U[0, 1] * (U[1, 0] * U[2, 2] - U[1, 2] * U[2, 0])
-          + U[0, 2] * (U[1, 0] * U[2, 1] - U[1, 1] * U[2, 0]))
-    dV = (Vt[0, 0] * (Vt[1, 1] * Vt[2, 2] - Vt[1, 2] * Vt[2, 1]) - Vt[0, 1] * (Vt[1, 0] * Vt[2, 2] - Vt[1, 2] * Vt[2, 0])
-          + Vt[0, 2] * (Vt[1, 0] * Vt[2, 1] - Vt[1, 1] * Vt[2, 0]))
+    dU = det3((U[0, 0], U[0, 1], U[0, 2], U[1, 0], U[1, 1], U[1, 2], U[2, 0], U[2, 1], U[2, 2]))
+    dV = det3((Vt[0, 0], Vt[0, 1], Vt[0, 2], Vt[1, 0], Vt[1, 1], Vt[1, 2], Vt[2, 0], Vt[2, 1], Vt[2, 2]))
     d = 1.0 if dU * dV >= 0 else -1.0
     for r in range(3):
         for c in range(3):
