@@ -33,7 +33,9 @@ SMALL_ANGLE = 1e-4
 NEAR_PI = 1e-2
 """Within this of π, log takes the axis from the symmetric part of R (the skew part vanishes at π)."""
 
-jit = numba.njit(cache=True)
+jit = numba.njit(cache=True, error_model="numpy")
+"""The kernel decorator: cached, no fastmath (IEEE-exact), and numpy's error model, so a division by zero gives ±inf/NaN
+instead of raising (kernels never raise; non-finite values propagate to the integrator)."""
 
 M_ = "float64[:, ::1]"
 """numba type of a flattened batch (rows of 3 or 9, C-contiguous); the row loops are compiled eagerly for it (at
@@ -43,7 +45,7 @@ S_ = "float64[::1]"
 
 def rows_jit(*types: str):
     """Eager ``njit(cache=True)`` for a row loop ``(args...) -> None`` with the given numba argument types."""
-    return numba.njit(f"void({', '.join(types)})", cache=True)
+    return numba.njit(f"void({', '.join(types)})", cache=True, error_model="numpy")
 
 
 # --------------------------------------------------------------------------------------------------------------------
