@@ -1,4 +1,4 @@
-r"""Per-state closed-loop kernels of the SO(3) family (the compiled-core contract, docs: notes/core_interface.md):
+r"""Per-state closed-loop kernels of the SO(3) family (the compiled-core contract of issue 14):
 a rigid body with inertia 𝕀 tracking a free ("dummy") rigid body with inertia 𝕀_d — the closed loop of
 ``pipeline.families.so3`` (``vector_field``, ``project``, ``drift``, ``tracking_error``).
 
@@ -26,7 +26,7 @@ Parameter vector p (float64, length ``P_LEN`` = 56; build it with ``params``):
 Kernels (``numba.njit(cache=True)``, no fastmath, never raising; non-finite values propagate):
 
     field(t, x, p, dx, u)   writes ẋ (24) into dx and the control u (3) into u; allocates nothing
-    project(x, p)           in place: R and R_r replaced by their nearest rotations (SVD polar factor, det +1)
+    project(x, p)           in place: R and R_r replaced by their nearest rotations (polar factor, det +1)
     drift(x, p)             max(‖RᵀR − I‖_F, ‖R_rᵀR_r − I‖_F)
     error(x, p)             rotation angle of R_rᵀR (DESIGN "Tracking error")
 """

@@ -18,6 +18,9 @@ Two layers (one source of truth):
   compose inside other kernels (``pipeline.control.so3_loop``). ``load3``/``load9`` read a tuple from a 1-D float64
   array at an offset, ``store3``/``store9`` write one back. ``nearest_rotation_k`` is the exception: it works in place
   on a 1-D array (allocation-free Newton polar iteration; LAPACK's SVD, with small work arrays, only as a fallback).
+  Caveat: numba's on-disk cache is keyed on the source file of each compiled function only; a kernel compiled in
+  another module (pipeline.control.*) keeps its cached machine code after an edit here. Delete the ``*.nbi``/``*.nbc``
+  files under ``pipeline/**/__pycache__`` after changing a kernel.
 * **Batch wrappers** (the public names below, unchanged): broadcast over leading batch axes — vectors ``(..., 3)``,
   matrices ``(..., 3, 3)`` — flatten them and loop the kernel in a compiled loop.
 """
