@@ -1,0 +1,106 @@
+r"""The closed-loop dispatch of the compiled integrator (issue 14): one integer family code selects the kernels.
+
+Every family provides four per-state kernels (``@numba.njit(cache=True)``, float64 1-D arrays, no allocation):
+
+    field(t, x, p, dx, u)   -> None   # writes ẋ into dx (len d) and the control u into u (len 3)
+    project(x, p)           -> None   # in place: nearest state on the state manifold
+    drift(x, p)             -> float  # distance of x from the state manifold (max constraint violation)
+    error(x, p)             -> float  # tracking error (S²: great-circle angle; L: shorter arc length; SO(3): angle
+                                      #                 of R_rᵀR)
+
+``p`` is the family's 1-D parameter vector (its layout is documented in the family module). A law that is singular
+writes non-finite u (inf/nan); the integrator turns that into status ``breakdown``.
+
+Family codes (``fam``):
+    FAM_TEST_OSC = 0      harmonic oscillator (tests only, ``test_systems``)
+    FAM_TEST_S2_FREE = 1  free particle on S² (tests only, ``test_systems``)
+    FAM_TEST_BLOWUP = 2   ẋ = x², finite-time blow-up (tests only, ``test_systems``)
+    FAM_S2 = 10           ``s2_loop``        FAM_LISSAJOUS = 20  ``lissajous_loop``        FAM_SO3 = 30  ``so3_loop``
+
+An unknown code writes NaN (field) / returns NaN (drift, error), so a run with it ends at once as a breakdown.
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from . import lissajous_loop, s2_loop, so3_loop, test_systems as ts
+
+FAM_TEST_OSC = 0
+FAM_TEST_S2_FREE = 1
+FAM_TEST_BLOWUP = 2
+FAM_S2 = 10
+FAM_LISSAJOUS = 20
+FAM_SO3 = 30
+
+FAMILIES = {"test_osc": FAM_TEST_OSC, "test_s2_free": FAM_TEST_S2_FREE, "test_blowup": FAM_TEST_BLOWUP,
+            "s2": FAM_S2, "lissajous": FAM_LISSAJOUS, "so3": FAM_SO3}
+
+
+@nb.njit(cache=True)
+def field(fam, t, x, p, dx, u):
+    if fam == FAM_S2:
+        s2_loop.field(t, x, p, dx, u)
+    elif fam == FAM_LISSAJOUS:
+        lissajous_loop.field(t, x, p, dx, u)
+    elif fam == FAM_SO3:
+        so3_loop.field(t, x, p, dx, u)
+    elif fam == FAM_TEST_OSC:
+        ts.osc_field(t, x, p, dx, u)
+    elif fam == FAM_TEST_S2_FREE:
+        ts.s2_free_field(t, x, p, dx, u)
+    elif fam == FAM_TEST_BLOWUP:
+        ts.blowup_field(t, x, p, dx, u)
+    else:
+        dx[:] = np.nan
+        u[:] = np.nan
+
+
+@nb.njit(cache=True)
+def project(fam, x, p):
+    if fam == FAM_S2:
+        s2_loop.project(x, p)
+    elif fam == FAM_LISSAJOUS:
+        lissajous_loop.project(x, p)
+    elif fam == FAM_SO3:
+        so3_loop.project(x, p)
+    elif fam == FAM_TEST_OSC:
+        ts.osc_project(x, p)
+    elif fam == FAM_TEST_S2_FREE:
+        ts.s2_free_project(x, p)
+    elif fam == FAM_TEST_BLOWUP:
+        ts.blowup_project(x, p)
+
+
+@nb.njit(cache=True)
+def drift(fam, x, p):
+    if fam == FAM_S2:
+        return s2_loop.drift(x, p)
+    elif fam == FAM_LISSAJOUS:
+        return lissajous_loop.drift(x, p)
+    elif fam == FAM_SO3:
+        return so3_loop.drift(x, p)
+    elif fam == FAM_TEST_OSC:
+        return ts.osc_drift(x, p)
+    elif fam == FAM_TEST_S2_FREE:
+        return ts.s2_free_drift(x, p)
+    elif fam == FAM_TEST_BLOWUP:
+        return ts.blowup_drift(x, p)
+    return np.nan
+
+
+@nb.njit(cache=True)
+def error(fam, x, p):
+    if fam == FAM_S2:
+        return s2_loop.error(x, p)
+    elif fam == FAM_LISSAJOUS:
+        return lissajous_loop.error(x, p)
+    elif fam == FAM_SO3:
+        return so3_loop.error(x, p)
+    elif fam == FAM_TEST_OSC:
+        return ts.osc_error(x, p)
+    elif fam == FAM_TEST_S2_FREE:
+        return ts.s2_free_error(x, p)
+    elif fam == FAM_TEST_BLOWUP:
+        return ts.blowup_error(x, p)
+    return np.nan
