@@ -10,3 +10,32 @@ Layers, imports downward only (tests/test_imports.py checks it):
   geometry/  manifolds and groups (S², h⁻¹(0), L, SO(3), the rigid body)
   spec       typed specs and validators (a leaf)
 """
+
+import os as _os
+
+
+def _numba_cache_dir() -> str:
+    """<repo>/.numba_cache/<12 hex digits of a hash of every pipeline/**/*.py (path and content)>.
+
+    numba's on-disk cache (``cache=True``) of a function is keyed on *its own* file only, but the functions it calls
+    are compiled into it: a change in a callee's file (a family kernel behind ``control.closed_loop``) would leave
+    the caller's cached machine code stale. A cache directory per source state makes every source change start from
+    a fresh cache (one compile), while unchanged sources load from disk. Old directories can be deleted at any time.
+    """
+    import hashlib
+
+    pkg = _os.path.dirname(_os.path.abspath(__file__))
+    digest = hashlib.sha1()
+    for root, dirs, files in _os.walk(pkg):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for name in sorted(files):
+            if name.endswith(".py"):
+                path = _os.path.join(root, name)
+                digest.update(_os.path.relpath(path, pkg).encode())
+                with open(path, "rb") as fh:
+                    digest.update(fh.read())
+    return _os.path.join(_os.path.dirname(pkg), ".numba_cache", digest.hexdigest()[:12])
+
+
+# Before numba is imported anywhere in the package (an explicit NUMBA_CACHE_DIR in the environment wins).
+_os.environ.setdefault("NUMBA_CACHE_DIR", _numba_cache_dir())

@@ -403,7 +403,8 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         summ[S_STEPS] = 0.0
         summ[S_STEP_LIMITED] = 0.0
 
-    t = grid[0]
+    t0 = grid[0]
+    t = t0
     status = OK
     reason = REASON_NONE
     t_end = t_bound
@@ -451,6 +452,10 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
                 break
             h = h_abs
             t_new = t + h
+            if h_fixed > 0:  # fixed step: t_k = t0 + k·h exactly, the last step ends at t_bound
+                t_new = t0 + (steps + 1) * h_fixed
+                if t_bound - t_new < 1e-9 * h_fixed:
+                    t_new = t_bound
             if t_new - t_bound > 0:
                 t_new = t_bound
             h = t_new - t
