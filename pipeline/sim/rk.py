@@ -371,10 +371,10 @@ def _record(summ, t, err, un, tol, steps):
 
 @nb.njit(cache=True)
 def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, h_min, h_fixed, u_max,
-           max_steps, x_out, drift_out, stats, track, tol, summ):
+           max_steps, x_out, drift_out, stats, tol, summ):
     """The stepping core for one initial state (module docstring). Grid output into x_out/drift_out (grid[0] = t0;
-    a grid of length 1 gives no output beyond t0); with ``track`` the batch summaries into ``summ``.
-    h_fixed > 0: fixed steps of that size, every step accepted (for convergence tests).
+    a grid of length 1 gives no output beyond t0); the batch summaries into ``summ`` when it has length N_SUMMARY.
+    Single runs pass an empty summ. h_fixed > 0: fixed steps of that size, every step accepted (convergence tests).
     Returns (status, t_end, n_filled)."""
     A, B, C, E, E3, A_ex, C_ex, P, D = tab
     safety = ctrl[0]
@@ -390,6 +390,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
     dxtmp = np.empty(n)
     u = np.empty(3)
     n_grid = grid.shape[0]
+    track = summ.shape[0] == N_SUMMARY  # a runtime test, not a literal: one compiled _solve for both uses
     for j in range(N_STATS):
         stats[j] = 0.0
     if track:
@@ -423,7 +424,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         stats[STAT_NFEV] += 1
         un = _unorm(u)
         if track:
-            _record(summ, t, cl.error(fam, y, p), un, tol, 0)
+            _record(summ, t, cl.error(fam, y, p), un, tol, steps)
         if not (un < u_max):
             status, reason, t_end = BREAKDOWN, REASON_CAP0, t
     h_abs = 0.0
@@ -562,9 +563,9 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
 @nb.njit(cache=True)
 def _integrate_kernel(fam, p, x0, grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, h_fixed, u_max, max_steps,
                       x_out, drift_out, stats_out):
-    summ = np.empty(N_SUMMARY)
+    no_summary = np.empty(0)
     return _solve(fam, p, x0, grid[grid.shape[0] - 1], grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, 0.0,
-                  h_fixed, u_max, max_steps, x_out, drift_out, stats_out, False, 0.0, summ)
+                  h_fixed, u_max, max_steps, x_out, drift_out, stats_out, 0.0, no_summary)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -580,7 +581,7 @@ def _batch_kernel(fam, P, X0, horizon, tab, kind, err_exp, ctrl, rtol, atol, max
         drift_out = np.empty(1)
         stats = np.empty(N_STATS)
         _solve(fam, P[i], X0[i], horizon, grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, h_min, 0.0, u_max,
-               max_steps, x_out, drift_out, stats, True, tol, summ[i])
+               max_steps, x_out, drift_out, stats, tol, summ[i])
 
 
 # --- Python API ----------------------------------------------------------------------------------------------------
