@@ -1,0 +1,29 @@
+"""pipeline/__init__ points numba's cache at .numba_cache/<hash of every pipeline/**/*.py>: a change in any source
+file (e.g. a family kernel called from a cached integrator) selects a fresh cache directory."""
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pipeline
+
+REPO = Path(pipeline.__file__).resolve().parents[1]
+
+
+def _cache_dir(root: Path) -> str:
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["PYTHONPATH"] = str(root)
+    return subprocess.run([sys.executable, "-c", "import os, pipeline; print(os.environ['NUMBA_CACHE_DIR'])"],
+                          env=env, cwd=root, check=True, capture_output=True, text=True).stdout.strip()
+
+
+def test_cache_dir_follows_the_sources(tmp_path):
+    shutil.copytree(REPO / "pipeline", tmp_path / "pipeline", ignore=shutil.ignore_patterns("__pycache__"))
+    first = _cache_dir(tmp_path)
+    assert Path(first).parent == tmp_path / ".numba_cache" and len(Path(first).name) == 12
+    assert _cache_dir(tmp_path) == first  # stable
+    (tmp_path / "pipeline" / "__pycache__").mkdir(exist_ok=True)  # byte code does not count
+    stub = tmp_path / "pipeline" / "control" / "s2_loop.py"
+    stub.write_text(stub.read_text() + "\n# changed\n")
+    assert _cache_dir(tmp_path) != first
