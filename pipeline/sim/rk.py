@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field as dc_field
 from typing import Callable, Optional
 
@@ -603,11 +604,37 @@ def integrate(fam, p, x0, grid, method, rtol, atol, max_step, u_max, max_steps, 
     Returns (status code, t_end, n_filled): rows [0, n_filled) of x_out/drift_out are the grid points ≤ t_end.
     """
     tb = _method(method)
+    x0 = np.ascontiguousarray(x0, dtype=np.float64)
+    grid = np.ascontiguousarray(grid, dtype=np.float64)
+    # the kernels do not check bounds: the shapes are checked here
+    if x0.ndim != 1 or grid.ndim != 1 or grid.size < 1:
+        raise ValueError(f"integrate: x0 {x0.shape} and grid {grid.shape} must be 1-D (grid non-empty)")
+    if np.any(np.diff(grid) <= 0):
+        raise ValueError("integrate: the grid must be strictly increasing")
+    for name, arr, shape in (("x_out", x_out, (grid.size, x0.size)), ("drift_out", drift_out, (grid.size,)),
+                             ("stats_out", stats_out, (N_STATS,))):
+        if not (isinstance(arr, np.ndarray) and arr.dtype == np.float64 and arr.flags.c_contiguous
+                and arr.shape == shape):
+            raise ValueError(f"integrate: {name} must be a C-contiguous float64 array of shape {shape}")
+    rtol, max_step = _validated(rtol, atol, max_step)
     status, t_end, n_filled = _integrate_kernel(
-        int(fam), np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(x0, dtype=np.float64),
-        np.ascontiguousarray(grid, dtype=np.float64), tb.arrays, tb.kind, tb.err_exp, _CONTROL, float(rtol),
-        float(atol), float(max_step), float(h_fixed), float(u_max), int(max_steps), x_out, drift_out, stats_out)
+        int(fam), np.ascontiguousarray(p, dtype=np.float64), x0, grid, tb.arrays, tb.kind, tb.err_exp, _CONTROL,
+        rtol, float(atol), max_step, float(h_fixed), float(u_max), int(max_steps), x_out, drift_out, stats_out)
     return int(status), float(t_end), int(n_filled)
+
+
+def _validated(rtol, atol, max_step) -> tuple[float, float]:
+    """scipy's validate_tol / validate_max_step: rtol ≥ 100·eps (raised with a warning), atol ≥ 0, max_step > 0."""
+    rtol, atol, max_step = float(rtol), float(atol), float(max_step)
+    if rtol < 100 * np.finfo(float).eps:
+        warnings.warn(f"At least one element of `rtol` is too small. Setting `rtol = {100 * np.finfo(float).eps}`.",
+                      stacklevel=3)
+        rtol = 100 * np.finfo(float).eps
+    if atol < 0:
+        raise ValueError("`atol` must be positive.")
+    if not max_step > 0:
+        raise ValueError("`max_step` must be positive.")
+    return rtol, max_step
 
 
 @dataclass(frozen=True)
@@ -834,9 +861,9 @@ def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Calla
     chunk = min(chunk, 4096)
     threads = getattr(settings, "threads", None)
     summ = np.empty((N, N_SUMMARY))
-    args = (tb.arrays, tb.kind, tb.err_exp, _CONTROL, float(settings.rtol), float(settings.atol),
-            float(getattr(settings, "max_step", np.inf)), float(getattr(settings, "h_min", 0.0) or 0.0),
-            float(settings.u_max), max_steps, float(settings.tol))
+    rtol, max_step = _validated(settings.rtol, settings.atol, getattr(settings, "max_step", np.inf))
+    args = (tb.arrays, tb.kind, tb.err_exp, _CONTROL, rtol, float(settings.atol), max_step,
+            float(getattr(settings, "h_min", 0.0) or 0.0), float(settings.u_max), max_steps, float(settings.tol))
     old_threads = nb.get_num_threads()
     old_chunksize = nb.get_parallel_chunksize()
     try:

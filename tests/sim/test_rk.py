@@ -291,3 +291,17 @@ def test_batch_step_limited_and_nonfinite_rows():
     assert out["step_limited"].tolist() == [True, False] and out["steps"][0] == 5
     assert out["outcome"].tolist() == [rk.NOT_CONVERGED, rk.BREAKDOWN_OUTCOME]
     assert out["t_breakdown"][1] == 0.0 and out["peak_u"][1] == np.inf
+
+
+def test_integrate_checks_shapes_the_kernels_do_not():
+    grid = np.linspace(0, 1, 5)
+    with pytest.raises(ValueError, match="x_out"):
+        rk.integrate(cl.FAM_TEST_OSC, P_OSC, X_OSC, grid, "DOP853", 1e-8, 1e-10, np.inf, 1e6, 0, np.empty((5, 3)),
+                     np.empty(5), np.zeros(rk.N_STATS))
+    with pytest.raises(ValueError, match="max_step"):
+        run(cl.FAM_TEST_OSC, P_OSC, X_OSC, grid, max_step=0.0)
+    with pytest.raises(ValueError, match="method"):
+        run(cl.FAM_TEST_OSC, P_OSC, X_OSC, grid, method="Euler")
+    with pytest.raises(ValueError, match="expected"):
+        rk.simulate_batch(rk.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), np.zeros((2, 5)),
+                          rk.BatchSettings(horizon=1.0))
