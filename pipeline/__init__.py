@@ -37,5 +37,8 @@ def _numba_cache_dir() -> str:
     return _os.path.join(_os.path.dirname(pkg), ".numba_cache", digest.hexdigest()[:12])
 
 
-# Before numba is imported anywhere in the package (an explicit NUMBA_CACHE_DIR in the environment wins).
-_os.environ.setdefault("NUMBA_CACHE_DIR", _numba_cache_dir())
+# Before numba is imported anywhere in the package. An explicit NUMBA_CACHE_DIR in the environment wins; one that an
+# agat parent process set (marked in AGAT_NUMBA_CACHE_AUTO, inherited by subprocesses, possibly of another checkout)
+# is recomputed for this process's sources.
+if _os.environ.get("NUMBA_CACHE_DIR") in (None, _os.environ.get("AGAT_NUMBA_CACHE_AUTO")):
+    _os.environ["NUMBA_CACHE_DIR"] = _os.environ["AGAT_NUMBA_CACHE_AUTO"] = _numba_cache_dir()

@@ -11,9 +11,9 @@ import pipeline
 REPO = Path(pipeline.__file__).resolve().parents[1]
 
 
-def _cache_dir(root: Path) -> str:
-    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
-    env["PYTHONPATH"] = str(root)
+def _cache_dir(root: Path, **extra) -> str:
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "AGAT_NUMBA_CACHE_AUTO")}
+    env.update(PYTHONPATH=str(root), **extra)
     return subprocess.run([sys.executable, "-c", "import os, pipeline; print(os.environ['NUMBA_CACHE_DIR'])"],
                           env=env, cwd=root, check=True, capture_output=True, text=True).stdout.strip()
 
@@ -27,3 +27,11 @@ def test_cache_dir_follows_the_sources(tmp_path):
     stub = tmp_path / "pipeline" / "control" / "s2_loop.py"
     stub.write_text(stub.read_text() + "\n# changed\n")
     assert _cache_dir(tmp_path) != first
+
+
+def test_inherited_automatic_cache_dir_is_recomputed_explicit_one_wins(tmp_path):
+    shutil.copytree(REPO / "pipeline", tmp_path / "pipeline", ignore=shutil.ignore_patterns("__pycache__"))
+    own = _cache_dir(tmp_path)
+    other = "/elsewhere/.numba_cache/0123456789ab"
+    assert _cache_dir(tmp_path, NUMBA_CACHE_DIR=other, AGAT_NUMBA_CACHE_AUTO=other) == own  # a parent's automatic one
+    assert _cache_dir(tmp_path, NUMBA_CACHE_DIR=other) == other  # set by the user
