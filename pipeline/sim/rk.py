@@ -577,12 +577,21 @@ def _batch_kernel(fam, P, X0, horizon, tab, kind, err_exp, ctrl, rtol, atol, max
     N = X0.shape[0]
     d = X0.shape[1]
     for i in nb.prange(N):
+        # thread-private copies (~1 µs per state): views of shared arrays share the parent's reference count, and
+        # atomic updates of it from both threads (numba's NRT incref/decref) would bounce one cache line
+        A, B, C, E, E3, A_ex, C_ex, Pd, D = tab
+        tab_i = (A.copy(), B.copy(), C.copy(), E.copy(), E3.copy(), A_ex.copy(), C_ex.copy(), Pd.copy(), D.copy())
+        p = P[i].copy()
+        x0 = X0[i].copy()
+        ctrl_i = ctrl.copy()
         grid = np.zeros(1)
         x_out = np.empty((1, d))
         drift_out = np.empty(1)
         stats = np.empty(N_STATS)
-        _solve(fam, P[i], X0[i], horizon, grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, h_min, 0.0, u_max,
-               max_steps, x_out, drift_out, stats, tol, summ[i])
+        row = np.empty(N_SUMMARY)
+        _solve(fam, p, x0, horizon, grid, tab_i, kind, err_exp, ctrl_i, rtol, atol, max_step, h_min, 0.0, u_max,
+               max_steps, x_out, drift_out, stats, tol, row)
+        summ[i, :] = row
 
 
 # --- Python API ----------------------------------------------------------------------------------------------------
