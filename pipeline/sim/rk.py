@@ -8,7 +8,7 @@ E3/E5, P or D, A_EXTRA, C_EXTRA) and passed to the kernels as arrays; the step-s
 (``RungeKutta._step_impl``: error norm, SAFETY, MIN_FACTOR, MAX_FACTOR, max_step, min_step = 10·spacing(t)) and so
 is the initial step (``common.select_initial_step``), so the accepted-step sequence is scipy's up to rounding.
 
-Per accepted step, in this order (the semantics of the scipy stepping loop ``pipeline.integrate._stepped``):
+Per accepted step, in this order (the semantics of the scipy stepping loop ``pipeline.sim.integrate._stepped``):
 
 1. cap: u at the step end (t_new, y_new) — the last stage, before projection. If |u| ≥ u_max or u is non-finite,
    the crossing of |u| = u_max is located on the step's dense output by Brent's method (scipy's brentq, xtol 1e-12,
@@ -48,6 +48,7 @@ from scipy.integrate import solve_ivp
 from scipy.integrate._ivp import rk as _scipy_rk
 
 from ..control import closed_loop as cl
+from ..spec import SolverSpec
 
 # --- codes ---------------------------------------------------------------------------------------------------------
 OK, BREAKDOWN, SOLVER_FAILED, STEP_LIMITED = 0, 1, 2, 3
@@ -70,7 +71,7 @@ CONVERGED, BREAKDOWN_OUTCOME, NOT_CONVERGED = range(3)
  S_STEPS, S_STEP_LIMITED, S_BELOW_SINCE, S_NFEV, S_REJECTED, S_DRIFT_MAX) = range(15)
 N_SUMMARY = 15
 
-_BRENT_XTOL = 1e-12  # as in pipeline.integrate (brentq(..., xtol=1e-12))
+_BRENT_XTOL = 1e-12  # as in pipeline.sim.integrate (brentq(..., xtol=1e-12))
 _BRENT_RTOL = 4 * np.finfo(float).eps  # scipy's brentq default
 _BRENT_MAXITER = 100
 
@@ -108,7 +109,7 @@ _CONTROL = np.array([_scipy_rk.SAFETY, _scipy_rk.MIN_FACTOR, _scipy_rk.MAX_FACTO
 # --- kernels -------------------------------------------------------------------------------------------------------
 @nb.njit(cache=True)
 def _unorm(u):
-    """|u|, inf when u is non-finite (pipeline.integrate.control_norm)."""
+    """|u|, inf when u is non-finite (pipeline.sim.integrate.control_norm)."""
     n = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
     return n if np.isfinite(n) else np.inf
 
@@ -352,7 +353,7 @@ def _locate_cap(fam, p, a, b, u_max, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp,
 
 @nb.njit(cache=True)
 def _record(summ, t, err, un, tol, steps):
-    """Batch bookkeeping at a step time (pipeline.batch._Tracker.record)."""
+    """Batch bookkeeping at a step time (pipeline.sim.batch._Tracker.record)."""
     below = err < tol
     if below and np.isnan(summ[S_T_FIRST_BELOW]):
         summ[S_T_FIRST_BELOW] = t
@@ -695,9 +696,9 @@ def _reason(code: int, u_max: float, t_end: float, max_steps: int) -> str:
     return ""
 
 
-def simulate(loop: CompiledLoop, x0: np.ndarray, horizon: float, output_dt: float, solver, u_max: float,
-             progress: bool = False, label: str = "") -> SimResult:
-    """Integrate ``loop`` from x0 over [0, horizon]; states on the output grid (pipeline.integrate.simulate's
+def simulate(loop: CompiledLoop, x0: np.ndarray, horizon: float, output_dt: float, solver: SolverSpec,
+             u_max: float, progress: bool = False, label: str = "") -> SimResult:
+    """Integrate ``loop`` from x0 over [0, horizon]; states on the output grid (pipeline.sim.integrate.simulate's
     contract). ``solver``: method, rtol, atol, max_step (and reproject_every for the chunked methods; max_steps
     optional, 0/None = none). DOP853/RK45/RK23 run compiled; Radau/BDF/LSODA through scipy's solve_ivp in chunks of
     ``solver.reproject_every`` seconds with a projection between chunks (rhs = a Python wrapper of the field kernel).
@@ -757,7 +758,7 @@ class _PyLoop:
 
 def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
     """scipy solve_ivp in chunks of ``solver.reproject_every`` s, projected between chunks, the cap as a terminal
-    event (pipeline.integrate._chunked)."""
+    event (pipeline.sim.integrate._chunked)."""
     pl = _PyLoop(loop)
     x = pl.project(np.asarray(x0, dtype=float))[0]
     if not np.all(np.isfinite(x)):
@@ -809,10 +810,10 @@ def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
 # --- batch ---------------------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class BatchSettings:
-    """Settings of ``simulate_batch`` (the fields of pipeline.batch.BatchSettings that apply, plus the method's).
+    """Settings of ``simulate_batch`` (the fields of pipeline.sim.batch.BatchSettings that apply, plus the method's).
 
     horizon T; u_max the control cap; tol the convergence threshold of the tracking error; method DOP853 | RK45 |
-    RK23 (pipeline.batch's "dopri5" is accepted as RK45); rtol/atol/max_step as for single runs; h_min: a step below
+    RK23 (pipeline.sim.batch's "dopri5" is accepted as RK45); rtol/atol/max_step as for single runs; h_min: a step below
     it → the state is a breakdown (solver_failed; the law is singular there); max_steps: accepted-step budget per
     state (None/0 = none; exhausted → step_limited, counted not_converged); chunk: states per compiled call (a
     progress callback runs between calls); threads: numba threads (None = numba's default)."""
@@ -833,13 +834,13 @@ class BatchSettings:
 def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Callable[[int], None]] = None,
                    fam: Optional[int] = None) -> dict[str, np.ndarray]:
     """Integrate every row of x0 (N, d) over [0, settings.horizon]; returns per-state summaries, arrays (N,) with the
-    keys of pipeline.batch.simulate_batch (outcome int8 codes of ``OUTCOMES``, t_end, t_breakdown, final_error,
+    keys of pipeline.sim.batch.simulate_batch (outcome int8 codes of ``OUTCOMES``, t_end, t_breakdown, final_error,
     min_error, peak_u, t_first_below, t_settle, steps int32, step_limited bool) plus status (int8 status codes),
     nfev, rejected, step_drift_max.
 
     ``loop_or_P``: a CompiledLoop (its p (n_p,) shared by all states, or (N, n_p) per state), or a parameter array
-    (N, n_p) with ``fam`` given. ``settings``: a BatchSettings (pipeline.batch.BatchSettings is accepted too).
-    Rules (pipeline.batch): summaries at the accepted step times (t = 0 included) on the projected state; breakdown
+    (N, n_p) with ``fam`` given. ``settings``: a BatchSettings (pipeline.sim.batch.BatchSettings is accepted too).
+    Rules (pipeline.sim.batch): summaries at the accepted step times (t = 0 included) on the projected state; breakdown
     when |u| ≥ u_max or u non-finite at a step end (t_breakdown = the crossing located on the dense output; the error
     summaries are not updated past it, peak_u takes the step-end |u|), or the state turns non-finite, or the step
     size collapses; converged iff T is reached and the error is < tol from t_settle on at every step time up to T.
