@@ -1,5 +1,6 @@
-"""pipeline/__init__ points numba's cache at .numba_cache/<hash of every pipeline/**/*.py>: a change in any source
-file (e.g. a family kernel called from a cached integrator) selects a fresh cache directory."""
+"""pipeline/__init__ points numba's cache at .numba_cache/<hash of the kernel sources (geometry/, control/, sim/)>: a
+change in a kernel file (e.g. a family kernel called from a cached integrator) selects a fresh cache directory; an
+edit of a stage does not."""
 import os
 import shutil
 import subprocess
@@ -25,6 +26,9 @@ def test_cache_dir_follows_the_sources(tmp_path):
     assert _cache_dir(tmp_path) == first  # stable
     (tmp_path / "pipeline" / "__pycache__").mkdir(exist_ok=True)  # byte code does not count
     stub = tmp_path / "pipeline" / "control" / "s2_loop.py"
+    stage = tmp_path / "pipeline" / "stages" / "report.py"
+    stage.write_text(stage.read_text() + "\n# changed\n")
+    assert _cache_dir(tmp_path) == first  # no kernels in the stages
     stub.write_text(stub.read_text() + "\n# changed\n")
     assert _cache_dir(tmp_path) != first
 
