@@ -17,8 +17,8 @@ REPO = Path(__file__).resolve().parents[1]
 
 # Property tests draw the same examples on every run (`make test` in CI must not depend on luck); to explore new
 # random examples: HYPOTHESIS_PROFILE=explore make test  (or pytest --hypothesis-seed=N with that profile).
-settings.register_profile("deterministic", derandomize=True)
-settings.register_profile("explore", derandomize=False)
+settings.register_profile("deterministic", derandomize=True, deadline=None)  # no deadline: first calls JIT-compile/load numba kernels
+settings.register_profile("explore", derandomize=False, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "deterministic"))
 CONF = CONF_DIR = REPO / "conf"
 

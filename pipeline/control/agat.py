@@ -35,6 +35,12 @@ Two variants, chosen by ``controller.variant``:
 
     with d/dt(d2E γ̇_r) = d1d2E(γ̇, γ̇_r) + d2d2E(γ̇_r, γ̇_r) + d2E γ̈_r, solved in the same least-squares sense.
 
+Kernels. ``agat_u_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, out)`` is the law for one state, with the
+variant as a code (``VARIANT_EXACT = 0``, ``VARIANT_PRINTED = 1``), the manifold and the error map as kernel codes
+(``pipeline.geometry.embedded``, ``pipeline.control.error_maps``) and ψ(x) = ⟨a, x⟩ given by its direction a. The
+functions below are its broadcasting batch wrappers and take the objects (``manifold.kernel_code``,
+``errmap.kernel_code``, ``nav.direction``).
+
 Shapes: points and vectors ``(..., m)``; every function broadcasts over leading batch axes.
 """
 from __future__ import annotations
@@ -43,11 +49,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.linalg import dot
+from ..geometry import embedded
+from ..geometry.linalg import apply2, apply2T, dot3, gufunc, kernel, matmul, matTvec, matvec
+from . import error_maps as em_k
 from .error_maps import ErrorMap
 from .navigation import LinearNavigation
 
 VARIANTS = ("exact", "printed")
+VARIANT_EXACT = 0
+VARIANT_PRINTED = 1
 
 PINV_RCOND = 1e-10
 """Relative cut-off of the pseudo-inverse: singular values below ``PINV_RCOND × σ_max`` count as zero."""
@@ -61,19 +71,189 @@ class AgatGains:
     f_diss: float
 
 
-def _apply2(T: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """T(a, b)_i = Σ_jk T_ijk a_j b_k, shapes ``(..., m, m, m)``, ``(..., m)``, ``(..., m)`` → ``(..., m)``."""
-    return (np.matmul(T, b[..., None, :, None])[..., 0] @ a[..., :, None])[..., 0]
+# ---------------------------------------------------------------------------------------------------- kernels --
+@kernel
+def error_velocity_k(em, q, v, qr, vr, out):
+    """out = Ė = d1E γ̇ + d2E γ̇_r (eq. ``eq:73``)."""
+    A = np.empty((3, 3))
+    w = np.empty(3)
+    em_k.d1E_k(em, q, qr, A)
+    matvec(A, v, out)
+    em_k.d2E_k(em, q, qr, A)
+    matvec(A, vr, w)
+    for i in range(3):
+        out[i] += w[i]
 
 
-def _apply1(A: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """(A a)_i = Σ_j A_ij a_j, shapes ``(..., m, m)``, ``(..., m)`` → ``(..., m)``."""
-    return (A @ a[..., :, None])[..., 0]
+@kernel
+def error_acceleration_k(em, q, v, a, qr, vr, ar, out):
+    """out = Ë = d1E γ̈ + d2E γ̈_r + d1d1E(γ̇, γ̇) + 2 d1d2E(γ̇, γ̇_r) + d2d2E(γ̇_r, γ̇_r) (derivative of eq:73)."""
+    A = np.empty((3, 3))
+    T = np.empty((3, 3, 3))
+    w = np.empty((5, 3))
+    em_k.d1E_k(em, q, qr, A)
+    matvec(A, a, w[0])
+    em_k.d2E_k(em, q, qr, A)
+    matvec(A, ar, w[1])
+    em_k.d1d1E_k(em, q, qr, T)
+    apply2(T, v, v, w[2])
+    em_k.d2d1E_k(em, q, qr, T)
+    apply2T(T, v, vr, w[3])
+    em_k.d2d2E_k(em, q, qr, T)
+    apply2(T, vr, vr, w[4])
+    for i in range(3):
+        out[i] = w[0, i] + w[1, i] + w[2, i] + 2.0 * w[3, i] + w[4, i]
+
+
+@kernel
+def min_norm_k(M, b, out):
+    """out = M⁺ b, the minimum-norm least-squares solution (``min_norm_tangent_solution``): rank-1 closed form
+    M⁺ = Mᵀ/‖M‖²_F for m = 3 when Σ (2 × 2 minors)² ≤ PINV_RCOND² ‖M‖⁴_F, else the SVD pseudo-inverse."""
+    m = M.shape[0]
+    if m == 3:
+        minors2 = 0.0
+        for r, s in ((0, 1), (0, 2), (1, 2)):
+            x = M[r, 1] * M[s, 2] - M[r, 2] * M[s, 1]
+            y = M[r, 2] * M[s, 0] - M[r, 0] * M[s, 2]
+            z = M[r, 0] * M[s, 1] - M[r, 1] * M[s, 0]
+            minors2 += x * x + y * y + z * z
+        fro2 = 0.0
+        for i in range(3):
+            for j in range(3):
+                fro2 += M[i, j] * M[i, j]
+        if minors2 <= PINV_RCOND**2 * fro2 * fro2:
+            if fro2 > 0:
+                matTvec(M, b, out)
+                for i in range(3):
+                    out[i] = out[i] / fro2
+            else:
+                out[:] = 0.0
+            return
+    Mp = np.linalg.pinv(np.ascontiguousarray(M), PINV_RCOND)
+    matvec(Mp, b, out)
+
+
+@kernel
+def law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
+    """The law's linear system M u = b, M = P_{T_E} d1E P_{T_γ}, b = P_{T_E} rhs (module docstring, variant code
+    ``variant``: 0 exact, 1 printed). Writes M (3 × 3) and b (3)."""
+    E = np.empty(3)
+    A1 = np.empty((3, 3))
+    A2 = np.empty((3, 3))
+    T = np.empty((3, 3, 3))
+    PE = np.empty((3, 3))
+    Pq = np.empty((3, 3))
+    W = np.empty((3, 3))
+    w = np.empty((8, 3))
+    Edot, d11, d12, d21, d22, A2ar, aN, rhs = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
+    em_k.E_k(em, q, qr, E)
+    em_k.d1E_k(em, q, qr, A1)
+    em_k.d2E_k(em, q, qr, A2)
+    matvec(A1, v, Edot)
+    matvec(A2, vr, d22)  # scratch
+    for i in range(3):
+        Edot[i] += d22[i]
+    em_k.d1d1E_k(em, q, qr, T)
+    apply2(T, v, v, d11)
+    em_k.d2d1E_k(em, q, qr, T)  # one evaluation serves d1d2E (its (j, k) transpose) and the printed d2d1E term
+    apply2T(T, v, vr, d12)
+    apply2(T, vr, v, d21)  # d2(d1E)(γ̇_r, γ̇): equals d12 by symmetry of mixed partials
+    em_k.d2d2E_k(em, q, qr, T)
+    apply2(T, vr, vr, d22)
+    matvec(A2, ar, A2ar)
+    if variant == VARIANT_EXACT:
+        embedded.constraint_acceleration_k(man, q, v, rhs)
+        matvec(A1, rhs, aN)
+        for i in range(3):
+            designed = -kp * a[i] + f_diss * Edot[i]
+            rhs[i] = designed - aN[i] - A2ar[i] - d11[i] - 2.0 * d12[i] - d22[i]
+    else:
+        for i in range(3):
+            designed = -kp * a[i] + f_diss * Edot[i]
+            rhs[i] = designed - d11[i] + d21[i] + (d12[i] + d22[i] + A2ar[i])
+    embedded.tangent_projector_k(man, E, PE)
+    embedded.tangent_projector_k(man, q, Pq)
+    matmul(PE, A1, W)
+    matmul(W, Pq, M)
+    matvec(PE, rhs, b)
+
+
+@kernel
+def agat_u_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, out):
+    """out = Theorem 1's control u ∈ T_γM (``thm11``) for one state; all entries inf where the law is singular
+    (a non-finite entry of M or b)."""
+    M = np.empty((3, 3))
+    b = np.empty(3)
+    law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b)
+    for i in range(3):
+        for j in range(3):
+            if not np.isfinite(M[i, j]):
+                out[:] = np.inf
+                return
+        if not np.isfinite(b[i]):
+            out[:] = np.inf
+            return
+    min_norm_k(M, b, out)
+
+
+@kernel
+def closed_loop_lyapunov_k(kp, a, E, Edot):
+    """E_cl = K_p ψ(E) + ½ |Ė|², ψ(x) = ⟨a, x⟩."""
+    return kp * dot3(a, E) + 0.5 * dot3(Edot, Edot)
+
+
+# ----------------------------------------------------------------------------------------------- batch API --
+@gufunc("void(int64, float64[:], float64[:], float64[:], float64[:], float64[:])", "(),(n),(n),(n),(n)->(n)")
+def _error_velocity(em, q, v, qr, vr, out):
+    error_velocity_k(em, q, v, qr, vr, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:], float64[:], float64[:], float64[:], float64[:])",
+        "(),(n),(n),(n),(n),(n),(n)->(n)")
+def _error_acceleration(em, q, v, a, qr, vr, ar, out):
+    error_acceleration_k(em, q, v, a, qr, vr, ar, out)
+
+
+@gufunc("void(float64[:,:], float64[:], float64[:])", "(m,m),(m)->(m)")
+def _min_norm(M, b, out):
+    min_norm_k(M, b, out)
+
+
+_LAW_SIG = "int64, float64, float64, int64, int64, float64[:], float64[:], float64[:], float64[:], float64[:], float64[:]"
+_LAW_LAYOUT = "(),(),(),(),(),(n),(n),(n),(n),(n),(n)"
+
+
+@gufunc(f"void({_LAW_SIG}, float64[:])", f"{_LAW_LAYOUT}->(n)")
+def _agat_u(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, out):
+    agat_u_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, out)
+
+
+@gufunc(f"void({_LAW_SIG}, float64[:,:], float64[:])", f"{_LAW_LAYOUT}->(n,n),(n)")
+def _law_system(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
+    law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b)
+
+
+@gufunc("void(float64, float64[:], float64[:], float64[:], float64[:])", "(),(n),(n),(n)->()")
+def _closed_loop_lyapunov(kp, a, E, Edot, out):
+    out[0] = closed_loop_lyapunov_k(kp, a, E, Edot)
+
+
+def _em_code(errmap: ErrorMap) -> int:
+    if errmap.kernel_code < 0:
+        raise ValueError(f"error map {errmap.name!r} has no kernels (kernel_code < 0)")
+    return errmap.kernel_code
+
+
+def variant_code(variant: str) -> int:
+    """``exact`` → VARIANT_EXACT, ``printed`` → VARIANT_PRINTED; anything else is refused."""
+    if variant not in VARIANTS:  # validated at the config boundary; kept as a guard for library callers
+        raise ValueError(f"controller.variant = {variant!r}: expected one of {VARIANTS}")
+    return VARIANTS.index(variant)
 
 
 def error_velocity(errmap: ErrorMap, q, v, qr, vr) -> np.ndarray:
     """Ė = d1E γ̇ + d2E γ̇_r (eq. ``eq:73``), shape ``(..., m)``."""
-    return _apply1(errmap.d1E(q, qr), v) + _apply1(errmap.d2E(q, qr), vr)
+    return _error_velocity(_em_code(errmap), q, v, qr, vr)
 
 
 def error_acceleration(errmap: ErrorMap, q, v, a, qr, vr, ar) -> np.ndarray:
@@ -81,13 +261,7 @@ def error_acceleration(errmap: ErrorMap, q, v, a, qr, vr, ar) -> np.ndarray:
 
     Independent of the law: it uses only E's tensors and the accelerations actually realised.
     """
-    return (
-        _apply1(errmap.d1E(q, qr), a)
-        + _apply1(errmap.d2E(q, qr), ar)
-        + _apply2(errmap.d1d1E(q, qr), v, v)
-        + 2.0 * _apply2(errmap.d1d2E(q, qr), v, vr)
-        + _apply2(errmap.d2d2E(q, qr), vr, vr)
-    )
+    return _error_acceleration(_em_code(errmap), q, v, a, qr, vr, ar)
 
 
 def min_norm_tangent_solution(M: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -95,33 +269,18 @@ def min_norm_tangent_solution(M: np.ndarray, b: np.ndarray) -> np.ndarray:
 
     Rank-1 fast path (m = 3): if M = σ₁ a cᵀ has rank one, M⁺ = Mᵀ / ‖M‖²_F exactly (then ‖M‖_F = σ₁ and
     M⁺ = c aᵀ/σ₁). On S² and on the Lissajous curve M = P_E d1E P_γ always has rank ≤ 1 (the rows of d1E are multiples
-    of one covector), and this closed form costs a few multiply-adds where the SVD of ``np.linalg.pinv`` costs ≈ 60 %
-    of a batched evaluation of the law. The rank test uses Cauchy–Binet: the sum of the squared 2 × 2 minors (the
-    squared cross products of the rows) is Σ_{i<j} σ_i²σ_j², and a row counts as rank one when it is
-    ≤ ``PINV_RCOND``² ‖M‖⁴_F — i.e. σ₂/σ₁ ≤ ``PINV_RCOND`` within a factor 3, the pseudo-inverse's own cut-off. The
-    other rows (rank 2 or 3) go through ``np.linalg.pinv``. M = 0 gives u = 0, as M⁺ = 0.
+    of one covector), and this closed form costs a few multiply-adds where an SVD costs far more. The rank test uses
+    Cauchy–Binet: the sum of the squared 2 × 2 minors (the squared cross products of the rows) is Σ_{i<j} σ_i²σ_j², and
+    a matrix counts as rank one when it is ≤ ``PINV_RCOND``² ‖M‖⁴_F — i.e. σ₂/σ₁ ≤ ``PINV_RCOND`` within a factor 3, the
+    pseudo-inverse's own cut-off. The others (rank 2 or 3, and every m ≠ 3) go through the SVD pseudo-inverse
+    ``np.linalg.pinv(M, PINV_RCOND)``. M = 0 gives u = 0, as M⁺ = 0.
     """
-    if M.shape[-2:] != (3, 3):
-        return _apply1(np.linalg.pinv(M, rcond=PINV_RCOND), b)
-    r0, r1, r2 = M[..., 0, :], M[..., 1, :], M[..., 2, :]
-    minors2 = _cross2(r0, r1) + _cross2(r0, r2) + _cross2(r1, r2)
-    fro2 = np.einsum("...ij,...ij->...", M, M)
-    rank1 = minors2 <= PINV_RCOND**2 * fro2 * fro2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = np.where((fro2 > 0)[..., None], np.einsum("...ji,...j->...i", M, b) / fro2[..., None], 0.0)
-    if not np.all(rank1):
-        full = ~rank1
-        u = np.array(u, copy=True)
-        u[full] = _apply1(np.linalg.pinv(M[full], rcond=PINV_RCOND), b[full])
-    return u
+    return _min_norm(M, b)
 
 
-def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """|a × b|², shapes ``(..., 3)`` → ``(...)``."""
-    x = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    y = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    z = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return x * x + y * y + z * z
+def _law_args(variant, gains, manifold, errmap, nav):
+    return (variant_code(variant), float(gains.kp), float(gains.f_diss), int(manifold.kernel_code), _em_code(errmap),
+            nav.direction)
 
 
 def agat_control(
@@ -141,37 +300,15 @@ def agat_control(
     Args: system state (q, v), reference state and acceleration (qr, vr, ar), all ``(..., m)``.
     Returns: u, shape ``(..., m)``; non-finite where the law is singular (the caller's cap ends such a run).
     """
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        E = errmap.E(q, qr)
-        A1 = errmap.d1E(q, qr)
-        A2 = errmap.d2E(q, qr)
-        Edot = _apply1(A1, v) + _apply1(A2, vr)
-        designed = -gains.kp * nav.grad(E) + gains.f_diss * Edot
-        d11 = _apply2(errmap.d1d1E(q, qr), v, v)
-        T21 = errmap.d2d1E(q, qr)  # one evaluation serves d1d2E (its (j, k) transpose) and the printed d2d1E term
-        d12 = _apply2(np.swapaxes(T21, -1, -2), v, vr)
-        d22 = _apply2(errmap.d2d2E(q, qr), vr, vr)
-        if variant == "exact":
-            rhs = designed - _apply1(A1, manifold.constraint_acceleration(q, v)) - _apply1(A2, ar) - d11 - 2.0 * d12 - d22
-        elif variant == "printed":
-            d21 = _apply2(T21, vr, v)  # d2(d1E)(γ̇_r, γ̇): equals d12 by symmetry of mixed partials
-            ddt_d2E_vr = d12 + d22 + _apply1(A2, ar)
-            rhs = designed - d11 + d21 + ddt_d2E_vr
-        else:  # validated at the config boundary; kept as a guard for library callers
-            raise ValueError(f"controller.variant = {variant!r}: expected one of {VARIANTS}")
-        PE = manifold.tangent_projector(E)
-        Pq = manifold.tangent_projector(q)
-        M = PE @ A1 @ Pq
-        b = _apply1(PE, rhs)
-        if not (np.all(np.isfinite(M)) and np.all(np.isfinite(b))):
-            bad = ~(np.isfinite(M).all(axis=(-1, -2)) & np.isfinite(b).all(axis=-1))
-            M = np.where(bad[..., None, None], 0.0, M)
-            b = np.where(bad[..., None], 0.0, b)
-            u = min_norm_tangent_solution(M, b)
-            return np.where(bad[..., None], np.inf, u)
-        return min_norm_tangent_solution(M, b)
+    return _agat_u(*_law_args(variant, gains, manifold, errmap, nav), q, v, qr, vr, ar)
+
+
+def law_system(variant: str, gains: AgatGains, manifold, errmap: ErrorMap, nav: LinearNavigation, q, v, qr, vr, ar):
+    """(M, b) of the law's linear system M u = b (M = P_{T_E} d1E P_{T_γ}, b = P_{T_E} rhs), shapes ``(..., m, m)``,
+    ``(..., m)``: u = agat_control(...) is M⁺ b where both are finite."""
+    return _law_system(*_law_args(variant, gains, manifold, errmap, nav), q, v, qr, vr, ar)
 
 
 def closed_loop_lyapunov(gains: AgatGains, nav: LinearNavigation, E: np.ndarray, Edot: np.ndarray) -> np.ndarray:
     """E_cl = K_p ψ(E) + ½ |Ė|² (proof of Lemma ``lem1``), shape ``(...)``."""
-    return gains.kp * nav.value(E) + 0.5 * dot(Edot, Edot)
+    return _closed_loop_lyapunov(float(gains.kp), nav.direction, E, Edot)

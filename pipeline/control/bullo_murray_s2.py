@@ -20,42 +20,176 @@ Control (eq:5, the covariant form of Remark 4's F with F_diss(v) = F_diss·v, F_
 so that ∇_γ̇ ė = P_γ(γ̈ − d/dt(Tγ̇_r)) = −K_p grad₁Ψ + F_diss ė, and with compatibility
 W = K_p (Ψ − Ψ_min) + ½|ė|² has Ẇ = F_diss |ė|² ≤ 0 (``lyapunov``).
 
+Kernels: ``transport_k``, ``transport_rate_k``, ``velocity_error_k``, ``tracking_gradient_k``, ``control_k`` and
+``lyapunov_k`` work on one state (manifold and error map as kernel codes, ψ by its direction a, as in
+``pipeline.control.agat``); the functions without suffix are their broadcasting batch wrappers.
+
 Shapes: points and vectors ``(..., 3)``, matrices ``(..., 3, 3)``; every function broadcasts over leading axes.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.linalg import dot, outer
-from ..geometry.so3 import hat
-from .agat import AgatGains
+from ..geometry import embedded
+from ..geometry.linalg import dot3, gufunc, kernel, matvec
+from . import error_maps as em_k
+from .agat import AgatGains, _em_code
 from .error_maps import ErrorMap
-from .navigation import LinearNavigation
+from .navigation import LinearNavigation, value_k
+
+
+# ---------------------------------------------------------------------------------------------------- kernels --
+@kernel
+def transport_k(q, qr, out):
+    """out = T(γ, γ_r) = c I + [k]_× + k kᵀ/(1 + c), k = γ_r × γ, c = ⟨γ_r, γ⟩ (non-finite at γ = −γ_r)."""
+    k0 = qr[1] * q[2] - qr[2] * q[1]
+    k1 = qr[2] * q[0] - qr[0] * q[2]
+    k2 = qr[0] * q[1] - qr[1] * q[0]
+    c = dot3(qr, q)
+    opc = 1.0 + c
+    k = (k0, k1, k2)
+    hat = ((0.0, -k2, k1), (k2, 0.0, -k0), (-k1, k0, 0.0))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = (c * (1.0 if i == j else 0.0) + hat[i][j]) + k[i] * k[j] / opc
+
+
+@kernel
+def transport_rate_k(q, v, qr, vr, out):
+    """out = Ṫ along (γ̇, γ̇_r): ċ I + [k̇]_× + (k̇kᵀ + k k̇ᵀ)/(1 + c) − ċ k kᵀ/(1 + c)², k̇ = γ̇_r × γ + γ_r × γ̇."""
+    k = (qr[1] * q[2] - qr[2] * q[1], qr[2] * q[0] - qr[0] * q[2], qr[0] * q[1] - qr[1] * q[0])
+    kd = ((vr[1] * q[2] - vr[2] * q[1]) + (qr[1] * v[2] - qr[2] * v[1]),
+          (vr[2] * q[0] - vr[0] * q[2]) + (qr[2] * v[0] - qr[0] * v[2]),
+          (vr[0] * q[1] - vr[1] * q[0]) + (qr[0] * v[1] - qr[1] * v[0]))
+    c = dot3(qr, q)
+    cd = dot3(vr, q) + dot3(qr, v)
+    opc = 1.0 + c
+    opc2 = opc**2
+    hat = ((0.0, -kd[2], kd[1]), (kd[2], 0.0, -kd[0]), (-kd[1], kd[0], 0.0))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = ((cd * (1.0 if i == j else 0.0) + hat[i][j]) + (kd[i] * k[j] + k[i] * kd[j]) / opc
+                         - cd * (k[i] * k[j]) / opc2)
+
+
+@kernel
+def velocity_error_k(q, v, qr, vr, out):
+    """out = ė = γ̇ − T(γ, γ_r) γ̇_r."""
+    T = np.empty((3, 3))
+    transport_k(q, qr, T)
+    matvec(T, vr, out)
+    for i in range(3):
+        out[i] = v[i] - out[i]
+
+
+@kernel
+def tracking_function_k(em, a, q, qr):
+    """Ψ(γ, γ_r) − Ψ_min = ψ(E(γ, γ_r)) − ψ(E(γ_r, γ_r))."""
+    E = np.empty(3)
+    em_k.E_k(em, q, qr, E)
+    x = value_k(a, E)
+    em_k.E_k(em, qr, qr, E)
+    return x - value_k(a, E)
+
+
+@kernel
+def tracking_gradient_k(man, em, a, q, qr, out):
+    """out = grad₁Ψ = P_γ(d₁Eᵀ ∇ψ(E)), the contraction over the components with a_i ≠ 0 only (``tracking_gradient``)."""
+    A1 = np.empty((3, 3))
+    em_k.d1E_k(em, q, qr, A1)
+    g = np.zeros(3)
+    for i in range(3):
+        if a[i] != 0.0:
+            for j in range(3):
+                g[j] += A1[i, j] * a[i]
+    embedded.project_tangent_k(man, q, g, out)
+
+
+@kernel
+def control_k(kp, f_diss, man, em, a, q, v, qr, vr, ar, out):
+    """out = u = −K_p grad₁Ψ + F_diss ė + P_γ(Ṫ γ̇_r + T γ̈_r) for one state; all entries inf where non-finite."""
+    T = np.empty((3, 3))
+    Td = np.empty((3, 3))
+    w = np.empty((5, 3))
+    e, ff, grad, tmp, pff = w[0], w[1], w[2], w[3], w[4]
+    transport_k(q, qr, T)
+    matvec(T, vr, e)
+    for i in range(3):
+        e[i] = v[i] - e[i]
+    transport_rate_k(q, v, qr, vr, Td)
+    matvec(Td, vr, ff)
+    matvec(T, ar, tmp)
+    for i in range(3):
+        ff[i] += tmp[i]
+    tracking_gradient_k(man, em, a, q, qr, grad)
+    embedded.project_tangent_k(man, q, ff, pff)
+    finite = True
+    for i in range(3):
+        out[i] = -kp * grad[i] + f_diss * e[i] + pff[i]
+        finite = finite and np.isfinite(out[i])
+    if not finite:
+        out[:] = np.inf
+
+
+@kernel
+def lyapunov_k(kp, em, a, q, v, qr, vr):
+    """W = K_p (Ψ − Ψ_min) + ½|ė|²."""
+    e = np.empty(3)
+    velocity_error_k(q, v, qr, vr, e)
+    return kp * tracking_function_k(em, a, q, qr) + 0.5 * dot3(e, e)
+
+
+# ----------------------------------------------------------------------------------------------- batch API --
+@gufunc("void(float64[:], float64[:], float64[:,:])", "(n),(n)->(n,n)")
+def _transport(q, qr, out):
+    transport_k(q, qr, out)
+
+
+@gufunc("void(float64[:], float64[:], float64[:], float64[:], float64[:,:])", "(n),(n),(n),(n)->(n,n)")
+def _transport_rate(q, v, qr, vr, out):
+    transport_rate_k(q, v, qr, vr, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:], float64[:])", "(),(n),(n),(n)->()")
+def _tracking_function(em, a, q, qr, out):
+    out[0] = tracking_function_k(em, a, q, qr)
+
+
+@gufunc("void(int64, int64, float64[:], float64[:], float64[:], float64[:])", "(),(),(n),(n),(n)->(n)")
+def _tracking_gradient(man, em, a, q, qr, out):
+    tracking_gradient_k(man, em, a, q, qr, out)
+
+
+@gufunc("void(float64[:], float64[:], float64[:], float64[:], float64[:])", "(n),(n),(n),(n)->(n)")
+def _velocity_error(q, v, qr, vr, out):
+    velocity_error_k(q, v, qr, vr, out)
+
+
+@gufunc("void(float64, float64, int64, int64, float64[:], float64[:], float64[:], float64[:], float64[:], float64[:], "
+        "float64[:])", "(),(),(),(),(n),(n),(n),(n),(n),(n)->(n)")
+def _control(kp, f_diss, man, em, a, q, v, qr, vr, ar, out):
+    control_k(kp, f_diss, man, em, a, q, v, qr, vr, ar, out)
+
+
+@gufunc("void(float64, int64, float64[:], float64[:], float64[:], float64[:], float64[:], float64[:])",
+        "(),(),(n),(n),(n),(n),(n)->()")
+def _lyapunov(kp, em, a, q, v, qr, vr, out):
+    out[0] = lyapunov_k(kp, em, a, q, v, qr, vr)
 
 
 def transport(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
     """T(γ, γ_r): the rotation about γ_r × γ carrying γ_r to γ, shape ``(..., 3, 3)``. Non-finite at γ = −γ_r."""
-    k = np.cross(qr, q)
-    c = dot(qr, q)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return c[..., None, None] * np.eye(3) + hat(k) + outer(k, k) / (1.0 + c)[..., None, None]
+    return _transport(q, qr)
 
 
 def transport_rate(q: np.ndarray, v: np.ndarray, qr: np.ndarray, vr: np.ndarray) -> np.ndarray:
     """Ṫ = d/dt T(γ(t), γ_r(t)) along (γ̇, γ̇_r), shape ``(..., 3, 3)`` (derivative of the Rodrigues form)."""
-    k = np.cross(qr, q)
-    kd = np.cross(vr, q) + np.cross(qr, v)
-    c = dot(qr, q)
-    cd = dot(vr, q) + dot(qr, v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        opc = (1.0 + c)[..., None, None]
-        return (cd[..., None, None] * np.eye(3) + hat(kd) + (outer(kd, k) + outer(k, kd)) / opc
-                - cd[..., None, None] * outer(k, k) / opc**2)
+    return _transport_rate(q, v, qr, vr)
 
 
 def tracking_function(errmap: ErrorMap, nav: LinearNavigation, q: np.ndarray, qr: np.ndarray) -> np.ndarray:
     """Ψ(γ, γ_r) − Ψ_min = ψ(E(γ, γ_r)) − ψ(E(γ_r, γ_r)) ≥ 0 (Remark 4), shape ``(...)``."""
-    return nav.value(errmap.E(q, qr)) - nav.value(errmap.E(qr, qr))
+    return _tracking_function(_em_code(errmap), nav.direction, q, qr)
 
 
 def tracking_gradient(manifold, errmap: ErrorMap, nav: LinearNavigation, q: np.ndarray, qr: np.ndarray) -> np.ndarray:
@@ -64,28 +198,20 @@ def tracking_gradient(manifold, errmap: ErrorMap, nav: LinearNavigation, q: np.n
     ψ is linear, so ∇ψ = a is constant; the contraction runs only over the components i with a_i ≠ 0, so a component
     of d₁E that is singular (the c/s of component 0 at γ = γ_r) but multiplied by a_i = 0 does not turn 0·∞ into NaN.
     """
-    a = nav.direction
-    nz = np.flatnonzero(a)
-    A1 = errmap.d1E(q, qr)[..., nz, :]
-    return manifold.project_tangent(q, np.einsum("...ij,i->...j", A1, a[nz]))
+    return _tracking_gradient(int(manifold.kernel_code), _em_code(errmap), nav.direction, q, qr)
 
 
 def velocity_error(q: np.ndarray, v: np.ndarray, qr: np.ndarray, vr: np.ndarray) -> np.ndarray:
     """ė = γ̇ − T(γ, γ_r) γ̇_r ∈ T_γS² (Remark 4's v'_e), shape ``(..., 3)``."""
-    return v - (transport(q, qr) @ vr[..., None])[..., 0]
+    return _velocity_error(q, v, qr, vr)
 
 
 def control(gains: AgatGains, manifold, errmap: ErrorMap, nav: LinearNavigation, q, v, qr, vr, ar) -> np.ndarray:
     """u = −K_p grad₁Ψ + F_diss ė + P_γ(Ṫ γ̇_r + T γ̈_r) (Remark 4 / eq:5), shape ``(..., 3)``; non-finite at γ = −γ_r."""
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        T = transport(q, qr)
-        e = v - (T @ vr[..., None])[..., 0]
-        ff = (transport_rate(q, v, qr, vr) @ vr[..., None])[..., 0] + (T @ ar[..., None])[..., 0]
-        u = -gains.kp * tracking_gradient(manifold, errmap, nav, q, qr) + gains.f_diss * e + manifold.project_tangent(q, ff)
-    return np.where(np.isfinite(u).all(axis=-1, keepdims=True), u, np.inf)
+    return _control(float(gains.kp), float(gains.f_diss), int(manifold.kernel_code), _em_code(errmap), nav.direction,
+                    q, v, qr, vr, ar)
 
 
 def lyapunov(gains: AgatGains, errmap: ErrorMap, nav: LinearNavigation, q, v, qr, vr) -> np.ndarray:
     """W = K_p (Ψ − Ψ_min) + ½|ė|², non-increasing along the closed loop (Ẇ = F_diss|ė|²), shape ``(...)``."""
-    e = velocity_error(q, v, qr, vr)
-    return gains.kp * tracking_function(errmap, nav, q, qr) + 0.5 * dot(e, e)
+    return _lyapunov(float(gains.kp), _em_code(errmap), nav.direction, q, v, qr, vr)

@@ -10,6 +10,15 @@ Index convention for every tensor (all broadcast over leading axes):
 
 The tensors are derivatives of the ambient formula of E (an extension of E off the manifold); along curves that stay
 on the manifold the chain rule with them is exact, which is all the laws use.
+
+Kernels. Each map is a set of per-state numba kernels writing into ``out`` (E: 3, (1,1) tensors: 3 × 3, (2,1)
+tensors: 3 × 3 × 3); inside kernels a map is named by an integer code,
+
+    EM_S2 = 0  (corrected eq. ``126``, σ = +1)   EM_S2_MIRRORED = 1  (σ = −1)   EM_LISSAJOUS = 2  (eq. ``confige``)
+
+and ``E_k(em, q1, q2, out)``, ``d1E_k``, ``d2E_k``, ``d1d1E_k``, ``d2d1E_k``, ``d2d2E_k`` dispatch on it. The ``ErrorMap``
+objects hold broadcasting batch wrappers of them (and their code as ``kernel_code``). The misprint fixtures
+(``s2_error_map_printed``, ``s2_printed_tensors``, ``liss_printed_tensors``) are plain numpy: only tests use them.
 """
 from __future__ import annotations
 
@@ -18,14 +27,19 @@ from typing import Callable
 
 import numpy as np
 
-from ..geometry.linalg import dot, outer
+from ..geometry.linalg import dot, dot3, gufunc, kernel, outer
 
 Array = np.ndarray
+
+EM_S2 = 0
+EM_S2_MIRRORED = 1
+EM_LISSAJOUS = 2
 
 
 @dataclass(frozen=True)
 class ErrorMap:
-    """An error map with its (1,1) and (2,1) tensors (the paper's ``d_1E``, ``d_2E``, ``d_1(d_1E)``, …)."""
+    """An error map with its (1,1) and (2,1) tensors (the paper's ``d_1E``, ``d_2E``, ``d_1(d_1E)``, …): broadcasting
+    wrappers of the kernels of code ``kernel_code``."""
 
     name: str
     E: Callable[[Array, Array], Array]
@@ -34,6 +48,7 @@ class ErrorMap:
     d1d1E: Callable[[Array, Array], Array]
     d2d1E: Callable[[Array, Array], Array]
     d2d2E: Callable[[Array, Array], Array]
+    kernel_code: int = -1
 
     def d1d2E(self, q1: Array, q2: Array) -> Array:
         """∂²E_i/∂q1_j ∂q2_k: the mixed tensor with the q1 slot first (symmetry of mixed partials)."""
@@ -53,80 +68,72 @@ class ErrorMap:
 # tests/control/test_error_maps.py::test_printed_tensors_are_derivatives_of_mirrored_map).
 # --------------------------------------------------------------------------------------------------------------------
 
+@kernel
+def _s2_cs(qa, qb):
+    """(c, s) = (⟨qa, qb⟩, sqrt(max(1 − c², 0))) (nan propagates)."""
+    c = dot3(qa, qb)
+    x = 1.0 - c * c
+    if x < 0.0:
+        x = 0.0
+    return c, np.sqrt(x)
+
+
+@kernel
+def s2_E_k(sign, q1, q2, out):
+    """E^σ(q1, q2) = (σ sqrt(1 − c²), 0, −c): σ = +1 is the corrected eq. ``126``, σ = −1 the map of the printed
+    tensors."""
+    c, s = _s2_cs(q1, q2)
+    out[0], out[1], out[2] = sign * s, 0.0, -c
+
+
+@kernel
+def s2_d_k(sign, qa, qb, out):
+    """(1,1) tensor ∂E/∂qa where c depends on qa through ⟨qa, qb⟩: ∂c/∂qa = qb, d(σ s)/dc = −σ c/s, so the rows are
+    (−σ c/s qbᵀ, 0, −qbᵀ). d1E = s2_d_k(σ, q1, q2), d2E = s2_d_k(σ, q2, q1)."""
+    c, s = _s2_cs(qa, qb)
+    first = -sign * c / s
+    for j in range(3):
+        out[0, j] = first * qb[j]
+        out[1, j] = 0.0
+        out[2, j] = -qb[j]
+
+
+@kernel
+def s2_dd_same_k(sign, qa, qb, out):
+    """(2,1) tensor ∂²E/∂qa²: ∂²(σ s)/∂qa² = σ s''(c) qb qbᵀ with s'' = −1/s³ (component 0, −σ qb qbᵀ/s³); the third
+    component −c is linear in qa. d1d1E = s2_dd_same_k(σ, q1, q2), d2d2E = s2_dd_same_k(σ, q2, q1)."""
+    c, s = _s2_cs(qa, qb)
+    f = -sign / s**3
+    for j in range(3):
+        for k in range(3):
+            out[0, j, k] = f * (qb[j] * qb[k])
+            out[1, j, k] = 0.0
+            out[2, j, k] = 0.0
+
+
+@kernel
+def s2_d2d1E_k(sign, q1, q2, out):
+    """(2,1) tensor [i, j, k] = ∂²E_i/∂q2_j ∂q1_k.
+
+    Component 0: σ (s'' q1 q2ᵀ + s' I) = −σ (q1 q2ᵀ + c s² I) / s³  (rows j: q2-direction, columns k: q1-direction);
+    component 2: −I (∂²(−c)/∂q2∂q1).
+    """
+    c, s = _s2_cs(q1, q2)
+    css = c * s * s
+    s3 = s**3
+    for j in range(3):
+        for k in range(3):
+            d = 1.0 if j == k else 0.0
+            out[0, j, k] = -sign * (q1[j] * q2[k] + css * d) / s3
+            out[1, j, k] = 0.0
+            out[2, j, k] = -d
+
+
 def _c_s(q1: Array, q2: Array) -> tuple[Array, Array]:
+    """(c, s) in numpy, for the misprint fixtures below."""
     c = dot(q1, q2)
     s = np.sqrt(np.maximum(1.0 - c * c, 0.0))
     return c, s
-
-
-def _s2_factory(sign: float) -> ErrorMap:
-    """E^σ(q1, q2) = (σ sqrt(1 − c²), 0, −c): σ = +1 is the corrected eq. ``126``, σ = −1 the map of the printed tensors."""
-
-    def E(q1: Array, q2: Array) -> Array:
-        c, s = _c_s(q1, q2)
-        return np.stack([sign * s, np.zeros_like(c), -c], axis=-1)
-
-    def _d(qa: Array, qb: Array) -> Array:
-        # ∂E/∂qa where c depends on qa through ⟨qa, qb⟩: ∂c/∂qa = qb; d(σ s)/dc = −σ c / s.
-        c, s = _c_s(qa, qb)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            first = (-sign * c / s)[..., None] * qb
-        return np.stack([first, np.zeros_like(qb), -qb], axis=-2)
-
-    def d1E(q1: Array, q2: Array) -> Array:
-        """(1,1) tensor ∂E/∂q1, shape ``(..., 3, 3)``: rows (−σ c/s q2ᵀ, 0, −q2ᵀ)."""
-        return _d(q1, q2)
-
-    def d2E(q1: Array, q2: Array) -> Array:
-        """(1,1) tensor ∂E/∂q2, shape ``(..., 3, 3)``: rows (−σ c/s q1ᵀ, 0, −q1ᵀ)."""
-        return _d(q2, q1)
-
-    def _dd_same(qa: Array, qb: Array) -> Array:
-        # ∂²(σ s)/∂qa² = σ s''(c) qb qbᵀ with s'' = −1/s³; the third component −c is linear in qa.
-        c, s = _c_s(qa, qb)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            first = (-sign / s**3)[..., None, None] * outer(qb, qb)
-        zero = np.zeros_like(first)
-        return np.stack([first, zero, zero], axis=-3)
-
-    def d1d1E(q1: Array, q2: Array) -> Array:
-        """(2,1) tensor ∂²E/∂q1², shape ``(..., 3, 3, 3)``: component 0 is −σ q2 q2ᵀ / s³."""
-        return _dd_same(q1, q2)
-
-    def d2d2E(q1: Array, q2: Array) -> Array:
-        """(2,1) tensor ∂²E/∂q2², shape ``(..., 3, 3, 3)``: component 0 is −σ q1 q1ᵀ / s³."""
-        return _dd_same(q2, q1)
-
-    def d2d1E(q1: Array, q2: Array) -> Array:
-        """(2,1) tensor [i, j, k] = ∂²E_i/∂q2_j ∂q1_k, shape ``(..., 3, 3, 3)``.
-
-        Component 0: σ (s'' q1 q2ᵀ + s' I) = −σ (q1 q2ᵀ + c s² I) / s³  (rows j: q2-direction, columns k: q1-direction);
-        component 2: −I (∂²(−c)/∂q2∂q1).
-        """
-        c, s = _c_s(q1, q2)
-        eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            first = -sign * (outer(q1, q2) + (c * s * s)[..., None, None] * eye) / (
-                s**3
-            )[..., None, None]
-        return np.stack([first, np.zeros_like(first), -eye], axis=-3)
-
-    return ErrorMap(
-        name="s2" if sign > 0 else "s2_mirrored",
-        E=E,
-        d1E=d1E,
-        d2E=d2E,
-        d1d1E=d1d1E,
-        d2d1E=d2d1E,
-        d2d2E=d2d2E,
-    )
-
-
-S2_ERROR_MAP = _s2_factory(+1.0)
-"""Corrected eq. ``126``: E = (sqrt(1 − c²), 0, −c)."""
-
-S2_ERROR_MAP_MIRRORED = _s2_factory(-1.0)
-"""E⁻ = (−sqrt(1 − c²), 0, −c): the map whose derivatives the paper's printed tensors are (ERRATA.md)."""
 
 
 def s2_error_map_printed(q1: Array, q2: Array) -> Array:
@@ -181,10 +188,11 @@ def s2_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
 # See ERRATA.md (Lissajous) and tests/control/test_error_maps_lissajous.py.
 # --------------------------------------------------------------------------------------------------------------------
 
-def _liss_scalars(q1: Array, q2: Array):
-    """(|q1|, |q2|, E1, β) with β from the cross product (accurate near q1 ∥ q2), each ``(...)``."""
-    x1, y1, z1 = q1[..., 0], q1[..., 1], q1[..., 2]
-    x2, y2, z2 = q2[..., 0], q2[..., 1], q2[..., 2]
+@kernel
+def liss_scalars_k(q1, q2):
+    """(|q1|, |q2|, E1, β) with β from the cross product (accurate near q1 ∥ q2)."""
+    x1, y1, z1 = q1[0], q1[1], q1[2]
+    x2, y2, z2 = q2[0], q2[1], q2[2]
     n1 = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
     n2 = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
     cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
@@ -193,93 +201,254 @@ def _liss_scalars(q1: Array, q2: Array):
     return n1, n2, E1, beta
 
 
+@kernel
+def liss_dE1_k(qa, qb, out):
+    """out = ∂E1/∂qa = −qb/(|qa||qb|) − E1 qa/|qa|² (``onet`` row 1, corrected)."""
+    na, nb, E1, _ = liss_scalars_k(qa, qb)
+    nn = na * nb
+    f = E1 / na**2
+    for j in range(3):
+        out[j] = -qb[j] / nn - f * qa[j]
+
+
+@kernel
+def _liss_rows(E1, beta, dE1, out):
+    """(1,1) tensor from ∂E1 (``onet``): rows ∂E1, 2E1∂β + 2β∂E1, (4E1² − 1)∂β + 8βE1∂E1, with ∂β = −(E1/β)∂E1."""
+    g = -E1 / beta
+    e2, b2, a, be8 = 2 * E1, 2 * beta, 4 * E1**2 - 1, 8 * beta * E1
+    for j in range(3):
+        dbeta = g * dE1[j]
+        out[0, j] = dE1[j]
+        out[1, j] = e2 * dbeta + b2 * dE1[j]
+        out[2, j] = a * dbeta + be8 * dE1[j]
+
+
+@kernel
+def _liss_second(E1, beta, dE1_a, dE1_b, ddE1_ab, out):
+    """(2,1) tensor rows from ∂_aE1, ∂_bE1, ∂_a∂_bE1 (``twot``), [i, j, k] with j the q_a index and k the q_b index."""
+    g = -E1 / beta
+    b3 = beta**3
+    e2, b2, alpha, be8, e8, b8 = 2 * E1, 2 * beta, 4 * E1**2 - 1, 8 * beta * E1, 8 * E1, 8 * beta
+    for j in range(3):
+        dba = g * dE1_a[j]
+        for k in range(3):
+            dbb = g * dE1_b[k]
+            ab = dE1_a[j] * dE1_b[k]
+            dd = ddE1_ab[j, k]
+            ddbeta = -ab / b3 - (E1 / beta) * dd
+            cross = dE1_a[j] * dbb + dba * dE1_b[k]
+            out[0, j, k] = dd
+            out[1, j, k] = 2 * cross + e2 * ddbeta + b2 * dd
+            out[2, j, k] = e8 * cross + alpha * ddbeta + be8 * dd + b8 * ab
+
+
+@kernel
+def _liss_ddE1_same(qa, qb, out):
+    """∂²E1/∂qa² = qb⊗qa/(na³nb) − E1 I/na² + 2E1 qa⊗qa/na⁴ − qa⊗∂_aE1/na² (``twot`` row 1, corrected)."""
+    na, nb, E1, _ = liss_scalars_k(qa, qb)
+    dE1 = np.empty(3)
+    liss_dE1_k(qa, qb, dE1)
+    c1, c2, c3, c4 = na**3 * nb, E1 / na**2, 2 * E1 / na**4, na**2
+    for j in range(3):
+        for k in range(3):
+            d = 1.0 if j == k else 0.0
+            out[j, k] = qb[j] * qa[k] / c1 - c2 * d + c3 * (qa[j] * qa[k]) - qa[j] * dE1[k] / c4
+
+
+@kernel
+def _liss_d2d1E1(q1, q2, out):
+    """∂²E1/∂q2∂q1 [j, k] = −I/(n1n2) + q2⊗q2/(n1n2³) − ∂_2E1⊗q1/n1² (``twot`` d2d1E row 1, corrected)."""
+    n1, n2, _, _ = liss_scalars_k(q1, q2)
+    d2 = np.empty(3)
+    liss_dE1_k(q2, q1, d2)
+    c1, c2, c3 = n1 * n2, n1 * n2**3, n1**2
+    for j in range(3):
+        for k in range(3):
+            d = 1.0 if j == k else 0.0
+            out[j, k] = -d / c1 + q2[j] * q2[k] / c2 - d2[j] * q1[k] / c3
+
+
+@kernel
+def liss_E_k(q1, q2, out):
+    """Eq. ``confige``: (E1, 2βE1, (4E1² − 1)β)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    out[0], out[1], out[2] = E1, 2 * beta * E1, (4 * E1**2 - 1) * beta
+
+
+@kernel
+def liss_d1E_k(q1, q2, out):
+    """(1,1) tensor d1E = ∂E/∂q1 (``onet``, corrected row 1)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    d = np.empty(3)
+    liss_dE1_k(q1, q2, d)
+    _liss_rows(E1, beta, d, out)
+
+
+@kernel
+def liss_d2E_k(q1, q2, out):
+    """(1,1) tensor d2E = ∂E/∂q2 (``onet``)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    d = np.empty(3)
+    liss_dE1_k(q2, q1, d)
+    _liss_rows(E1, beta, d, out)
+
+
+@kernel
+def liss_d1d1E_k(q1, q2, out):
+    """(2,1) tensor ∂²E/∂q1² (``twot``); d2d2E is liss_d1d1E_k(q2, q1) ("obtained similarly" by symmetry)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    d = np.empty(3)
+    dd = np.empty((3, 3))
+    liss_dE1_k(q1, q2, d)
+    _liss_ddE1_same(q1, q2, dd)
+    _liss_second(E1, beta, d, d, dd, out)
+
+
+@kernel
+def liss_d2d1E_k(q1, q2, out):
+    """(2,1) tensor [i, j, k] = ∂²E_i/∂q2_j∂q1_k (``twot``)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    da = np.empty(3)
+    db = np.empty(3)
+    dd = np.empty((3, 3))
+    liss_dE1_k(q2, q1, da)
+    liss_dE1_k(q1, q2, db)
+    _liss_d2d1E1(q1, q2, dd)
+    _liss_second(E1, beta, da, db, dd, out)
+
+
+# ----------------------------------------------------------------------------------------------- dispatch --
+@kernel
+def _sign(em):
+    return 1.0 if em == EM_S2 else -1.0
+
+
+@kernel
+def E_k(em, q1, q2, out):
+    """out = E(q1, q2) of the map with code ``em``."""
+    if em == EM_LISSAJOUS:
+        liss_E_k(q1, q2, out)
+    else:
+        s2_E_k(_sign(em), q1, q2, out)
+
+
+@kernel
+def d1E_k(em, q1, q2, out):
+    """out[i, j] = ∂E_i/∂q1_j."""
+    if em == EM_LISSAJOUS:
+        liss_d1E_k(q1, q2, out)
+    else:
+        s2_d_k(_sign(em), q1, q2, out)
+
+
+@kernel
+def d2E_k(em, q1, q2, out):
+    """out[i, j] = ∂E_i/∂q2_j."""
+    if em == EM_LISSAJOUS:
+        liss_d2E_k(q1, q2, out)
+    else:
+        s2_d_k(_sign(em), q2, q1, out)
+
+
+@kernel
+def d1d1E_k(em, q1, q2, out):
+    """out[i, j, k] = ∂²E_i/∂q1_j∂q1_k."""
+    if em == EM_LISSAJOUS:
+        liss_d1d1E_k(q1, q2, out)
+    else:
+        s2_dd_same_k(_sign(em), q1, q2, out)
+
+
+@kernel
+def d2d2E_k(em, q1, q2, out):
+    """out[i, j, k] = ∂²E_i/∂q2_j∂q2_k."""
+    if em == EM_LISSAJOUS:
+        liss_d1d1E_k(q2, q1, out)
+    else:
+        s2_dd_same_k(_sign(em), q2, q1, out)
+
+
+@kernel
+def d2d1E_k(em, q1, q2, out):
+    """out[i, j, k] = ∂²E_i/∂q2_j∂q1_k."""
+    if em == EM_LISSAJOUS:
+        liss_d2d1E_k(q1, q2, out)
+    else:
+        s2_d2d1E_k(_sign(em), q1, q2, out)
+
+
+# ---------------------------------------------------------------------------------------------- batch API --
+@gufunc("void(int64, float64[:], float64[:], float64[:])", "(),(n),(n)->(n)")
+def _E(em, q1, q2, out):
+    E_k(em, q1, q2, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:])", "(),(n),(n)->(n,n)")
+def _d1E(em, q1, q2, out):
+    d1E_k(em, q1, q2, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:])", "(),(n),(n)->(n,n)")
+def _d2E(em, q1, q2, out):
+    d2E_k(em, q1, q2, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:,:])", "(),(n),(n)->(n,n,n)")
+def _d1d1E(em, q1, q2, out):
+    d1d1E_k(em, q1, q2, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:,:])", "(),(n),(n)->(n,n,n)")
+def _d2d1E(em, q1, q2, out):
+    d2d1E_k(em, q1, q2, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:,:])", "(),(n),(n)->(n,n,n)")
+def _d2d2E(em, q1, q2, out):
+    d2d2E_k(em, q1, q2, out)
+
+
+@gufunc("void(float64[:], float64[:], float64[:])", "(n),(n)->(n)")
+def _liss_dE1(qa, qb, out):
+    liss_dE1_k(qa, qb, out)
+
+
+def _error_map(name: str, code: int) -> ErrorMap:
+    """The ErrorMap whose callables run the kernels of ``code`` (shapes ``(..., 3)`` → ``(..., 3[, 3[, 3]])``)."""
+    return ErrorMap(
+        name=name,
+        E=lambda q1, q2: _E(code, q1, q2),
+        d1E=lambda q1, q2: _d1E(code, q1, q2),
+        d2E=lambda q1, q2: _d2E(code, q1, q2),
+        d1d1E=lambda q1, q2: _d1d1E(code, q1, q2),
+        d2d1E=lambda q1, q2: _d2d1E(code, q1, q2),
+        d2d2E=lambda q1, q2: _d2d2E(code, q1, q2),
+        kernel_code=code,
+    )
+
+
+S2_ERROR_MAP = _error_map("s2", EM_S2)
+"""Corrected eq. ``126``: E = (sqrt(1 − c²), 0, −c)."""
+
+S2_ERROR_MAP_MIRRORED = _error_map("s2_mirrored", EM_S2_MIRRORED)
+"""E⁻ = (−sqrt(1 − c²), 0, −c): the map whose derivatives the paper's printed tensors are (ERRATA.md)."""
+
+LISSAJOUS_ERROR_MAP = _error_map("lissajous", EM_LISSAJOUS)
+"""Eq. ``confige`` (as printed: it is compatible) with the corrected tensors ``onet``/``twot``."""
+
+
 def liss_dE1(qa: Array, qb: Array) -> Array:
     """∂E1/∂qa = −qb/(|qa||qb|) − E1 qa/|qa|² (``onet`` row 1, corrected), shape ``(..., 3)``."""
-    na, nb, E1, _ = _liss_scalars(qa, qb)
-    return -qb / (na * nb)[..., None] - (E1 / na**2)[..., None] * qa
+    return _liss_dE1(qa, qb)
 
 
-def _liss_rows(E1: Array, beta: Array, dE1: Array) -> Array:
-    """(1,1) tensor from ∂E1 (``onet``): rows ∂E1, 2E1∂β + 2β∂E1, (4E1² − 1)∂β + 8βE1∂E1; shape ``(..., 3, 3)``."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        dbeta = (-E1 / beta)[..., None] * dE1
-    e, b = E1[..., None], beta[..., None]
-    return np.stack([dE1, 2 * e * dbeta + 2 * b * dE1, (4 * e**2 - 1) * dbeta + 8 * b * e * dE1], axis=-2)
-
-
-def _liss_second(E1: Array, beta: Array, dE1_a: Array, dE1_b: Array, ddE1_ab: Array) -> Array:
-    """(2,1) tensor component rows from ∂_aE1, ∂_bE1, ∂_a∂_bE1 (``twot``): shape ``(..., 3, 3, 3)``, [i, j, k] with
-    j the q_a index and k the q_b index."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        dbeta_a = (-E1 / beta)[..., None] * dE1_a
-        dbeta_b = (-E1 / beta)[..., None] * dE1_b
-        ddbeta = -outer(dE1_a, dE1_b) / (beta**3)[..., None, None] - (E1 / beta)[..., None, None] * ddE1_ab
-    e, b = E1[..., None, None], beta[..., None, None]
-    cross = outer(dE1_a, dbeta_b) + outer(dbeta_a, dE1_b)
-    alpha = 4 * e**2 - 1
-    row2 = 2 * cross + 2 * e * ddbeta + 2 * b * ddE1_ab
-    row3 = 8 * e * cross + alpha * ddbeta + 8 * b * e * ddE1_ab + 8 * b * outer(dE1_a, dE1_b)
-    return np.stack([ddE1_ab, row2, row3], axis=-3)
-
-
-def _liss_E(q1: Array, q2: Array) -> Array:
-    """Eq. ``confige``: (E1, 2βE1, (4E1² − 1)β), shape ``(..., 3)``."""
-    _, _, E1, beta = _liss_scalars(q1, q2)
-    return np.stack([E1, 2 * beta * E1, (4 * E1**2 - 1) * beta], axis=-1)
-
-
-def _liss_d1E(q1: Array, q2: Array) -> Array:
-    """(1,1) tensor d1E = ∂E/∂q1 (``onet``, corrected row 1), shape ``(..., 3, 3)``."""
-    _, _, E1, beta = _liss_scalars(q1, q2)
-    return _liss_rows(E1, beta, liss_dE1(q1, q2))
-
-
-def _liss_d2E(q1: Array, q2: Array) -> Array:
-    """(1,1) tensor d2E = ∂E/∂q2 (``onet``), shape ``(..., 3, 3)``."""
-    _, _, E1, beta = _liss_scalars(q1, q2)
-    return _liss_rows(E1, beta, liss_dE1(q2, q1))
-
-
-def _liss_ddE1_same(qa: Array, qb: Array) -> Array:
-    """∂²E1/∂qa² = qb⊗qa/(na³nb) − E1 I/na² + 2E1 qa⊗qa/na⁴ − qa⊗∂_aE1/na² (``twot`` row 1, corrected)."""
-    na, nb, E1, _ = _liss_scalars(qa, qb)
-    eye = np.broadcast_to(np.eye(3), qa.shape[:-1] + (3, 3))
-    dE1 = liss_dE1(qa, qb)
-    return (outer(qb, qa) / (na**3 * nb)[..., None, None] - (E1 / na**2)[..., None, None] * eye
-            + (2 * E1 / na**4)[..., None, None] * outer(qa, qa) - outer(qa, dE1) / (na**2)[..., None, None])
-
-
-def _liss_d2d1E1(q1: Array, q2: Array) -> Array:
-    """∂²E1/∂q2∂q1 [j, k] = −I/(n1n2) + q2⊗q2/(n1n2³) − ∂_2E1⊗q1/n1² (``twot`` d2d1E row 1, corrected)."""
-    n1, n2, _, _ = _liss_scalars(q1, q2)
-    eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
-    return (-eye / (n1 * n2)[..., None, None] + outer(q2, q2) / (n1 * n2**3)[..., None, None]
-            - outer(liss_dE1(q2, q1), q1) / (n1**2)[..., None, None])
-
-
-def _liss_d1d1E(q1: Array, q2: Array) -> Array:
-    """(2,1) tensor ∂²E/∂q1² (``twot``), shape ``(..., 3, 3, 3)``."""
-    _, _, E1, beta = _liss_scalars(q1, q2)
-    d = liss_dE1(q1, q2)
-    return _liss_second(E1, beta, d, d, _liss_ddE1_same(q1, q2))
-
-
-def _liss_d2d2E(q1: Array, q2: Array) -> Array:
-    """(2,1) tensor ∂²E/∂q2² (``twot``, "obtained similarly" by symmetry), shape ``(..., 3, 3, 3)``."""
-    return _liss_d1d1E(q2, q1)
-
-
-def _liss_d2d1E(q1: Array, q2: Array) -> Array:
-    """(2,1) tensor [i, j, k] = ∂²E_i/∂q2_j∂q1_k (``twot``), shape ``(..., 3, 3, 3)``."""
-    _, _, E1, beta = _liss_scalars(q1, q2)
-    return _liss_second(E1, beta, liss_dE1(q2, q1), liss_dE1(q1, q2), _liss_d2d1E1(q1, q2))
-
-
-LISSAJOUS_ERROR_MAP = ErrorMap(
-    name="lissajous", E=_liss_E, d1E=_liss_d1E, d2E=_liss_d2E, d1d1E=_liss_d1d1E, d2d1E=_liss_d2d1E,
-    d2d2E=_liss_d2d2E,
-)
-"""Eq. ``confige`` (as printed: it is compatible) with the corrected tensors ``onet``/``twot``."""
+def _liss_scalars(q1: Array, q2: Array):
+    """(|q1|, |q2|, E1, β) in numpy, for the misprint fixture below, each ``(...)``."""
+    n1 = np.linalg.norm(q1, axis=-1)
+    n2 = np.linalg.norm(q2, axis=-1)
+    E1 = -dot(q1, q2) / (n1 * n2)
+    beta = np.linalg.norm(np.cross(q1, q2), axis=-1) / (n1 * n2)
+    return n1, n2, E1, beta
 
 
 def liss_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:

@@ -2,12 +2,26 @@
 
 S² uses ψ(x, y, z) = z (a = e_z, section "Navigation function", minimum (0,0,−1)); the Lissajous curve
 uses ψ = x (a = e_x, minimum (−1,0,0)). Shapes: points ``(..., m)``.
+
+In kernels a linear navigation function is its direction a (a float64 array): ψ(x) = ``value_k(a, x)``, and its
+ambient gradient is a itself (``pipeline.control.agat.agat_u_k`` uses it so).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..geometry.linalg import kernel
+
+
+@kernel
+def value_k(a, x):
+    """ψ(x) = ⟨a, x⟩ for one point."""
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * x[i]
+    return s
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,18 @@ S² is the instance h(q) = |q|² − 1 (``pipeline.geometry.sphere`` keeps its c
 tests/geometry/test_embedded.py::test_sphere_is_an_instance shows the two agree). The curve L of the paper is the
 instance in ``pipeline.geometry.lissajous``.
 
-Shapes: points and vectors ``(..., m)``; every method broadcasts over leading batch axes.
+Kernels. The formulas above are per-state numba kernels for m = 3, k ∈ {1, 2}. A manifold is named inside kernels
+by an integer code (numba cannot cache kernels that take functions as arguments):
+
+    MAN_SPHERE = 0            S² with the closed forms of ``sphere`` (``sphere.SPHERE``)
+    MAN_SPHERE_LEVEL_SET = 1  S² = h⁻¹(0), h = |q|² − 1, through the general formulas (``SPHERE_AS_LEVEL_SET``)
+    MAN_LISSAJOUS = 2         L = h⁻¹(0) of ``lissajous.h`` (``lissajous.LISSAJOUS``)
+
+and ``tangent_projector_k(man, q, out)``, ``project_tangent_k``, ``constraint_acceleration_k``,
+``project_point_k``, ``drift_k`` dispatch on it. Every object with the manifold interface carries its code as
+``kernel_code``.
+
+Shapes of the batch API: points and vectors ``(..., m)``; every method broadcasts over leading batch axes.
 """
 from __future__ import annotations
 
@@ -23,19 +34,250 @@ from typing import Callable
 
 import numpy as np
 
-from .linalg import dot
+from . import sphere as _sphere
+from .linalg import dot, dummy, gufunc, kernel
 
 Array = np.ndarray
 
+MAN_SPHERE = _sphere.KERNEL_CODE
+MAN_SPHERE_LEVEL_SET = 1
+MAN_LISSAJOUS = 2
+NEWTON_TOL = 1e-14
+NEWTON_MAXITER = 50
 
-def _mv(A: Array, x: Array) -> Array:
-    """(A x)_i = Σ_j A_ij x_j, shapes ``(..., p, q)``, ``(..., q)`` → ``(..., p)``."""
-    return (A @ x[..., :, None])[..., 0]
+
+# ------------------------------------------------------------------------------------- S² as a level set --
+@kernel
+def sphere_h_k(q, out):
+    """h(q) = |q|² − 1 (k = 1)."""
+    out[0] = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - 1.0
 
 
-def _quad(H: Array, v: Array) -> Array:
-    """H(v, v)_a = Σ_ij H_aij v_i v_j, shapes ``(..., k, m, m)``, ``(..., m)`` → ``(..., k)``."""
-    return np.einsum("...aij,...i,...j->...a", H, v, v)
+@kernel
+def sphere_Dh_k(q, out):
+    """Dh = 2 qᵀ, out ``(≥1, 3)`` (row 0 written)."""
+    for j in range(3):
+        out[0, j] = 2.0 * q[j]
+
+
+@kernel
+def sphere_D2h_k(q, out):
+    """D²h = 2 I, out ``(≥1, 3, 3)`` (slot 0 written)."""
+    for i in range(3):
+        for j in range(3):
+            out[0, i, j] = 2.0 if i == j else 0.0
+
+
+# ----------------------------------------------------------------------------------------- code dispatch --
+@kernel
+def codim_k(man):
+    """k of the level set with code ``man`` (S²: 1, L: 2)."""
+    return 2 if man == MAN_LISSAJOUS else 1
+
+
+@kernel
+def h_k(man, q, out):
+    """out[:k] = h(q)."""
+    if man == MAN_LISSAJOUS:
+        _liss.h_k(q, out)
+    else:
+        sphere_h_k(q, out)
+
+
+@kernel
+def Dh_k(man, q, out):
+    """out[:k, :] = Dh(q)."""
+    if man == MAN_LISSAJOUS:
+        _liss.Dh_k(q, out)
+    else:
+        sphere_Dh_k(q, out)
+
+
+@kernel
+def D2h_k(man, q, out):
+    """out[:k, :, :] = D²h(q)."""
+    if man == MAN_LISSAJOUS:
+        _liss.D2h_k(q, out)
+    else:
+        sphere_D2h_k(q, out)
+
+
+@kernel
+def _normal_solve(J, k, r, out):
+    """out[:k] = (JJᵀ)⁻¹ r for J ``(k, 3)``, k ∈ {1, 2} (Cramer's rule on the 2 × 2 Gram matrix)."""
+    if k == 1:
+        out[0] = r[0] / (J[0, 0] * J[0, 0] + J[0, 1] * J[0, 1] + J[0, 2] * J[0, 2])
+        return
+    g00 = J[0, 0] * J[0, 0] + J[0, 1] * J[0, 1] + J[0, 2] * J[0, 2]
+    g01 = J[0, 0] * J[1, 0] + J[0, 1] * J[1, 1] + J[0, 2] * J[1, 2]
+    g11 = J[1, 0] * J[1, 0] + J[1, 1] * J[1, 1] + J[1, 2] * J[1, 2]
+    det = g00 * g11 - g01 * g01
+    r0, r1 = r[0], r[1]
+    out[0] = (g11 * r0 - g01 * r1) / det
+    out[1] = (g00 * r1 - g01 * r0) / det
+
+
+@kernel
+def _level_set_project_tangent(man, q, v, out):
+    J = np.empty((2, 3))
+    r = np.empty(2)
+    lam = np.empty(2)
+    k = codim_k(man)
+    Dh_k(man, q, J)
+    for a in range(k):
+        r[a] = J[a, 0] * v[0] + J[a, 1] * v[1] + J[a, 2] * v[2]
+    _normal_solve(J, k, r, lam)
+    for j in range(3):
+        s = 0.0
+        for a in range(k):
+            s += J[a, j] * lam[a]
+        out[j] = v[j] - s
+
+
+@kernel
+def tangent_projector_k(man, q, out):
+    """out = P_q = I − Jᵀ(JJᵀ)⁻¹J, 3 × 3 (column j is P_q e_j)."""
+    if man == MAN_SPHERE:
+        _sphere.tangent_projector_k(q, out)
+        return
+    e = np.empty(3)
+    col = np.empty(3)
+    for j in range(3):
+        e[:] = 0.0
+        e[j] = 1.0
+        _level_set_project_tangent(man, q, e, col)
+        for i in range(3):
+            out[i, j] = col[i]
+
+
+@kernel
+def project_tangent_k(man, q, v, out):
+    """out = P_q v = v − Jᵀ(JJᵀ)⁻¹J v; out may alias v."""
+    if man == MAN_SPHERE:
+        _sphere.project_tangent_k(q, v, out)
+    else:
+        _level_set_project_tangent(man, q, v, out)
+
+
+@kernel
+def constraint_acceleration_k(man, q, v, out):
+    """out = a_N(q, v) = Jᵀλ, λ = −(JJᵀ)⁻¹ D²h(q)(v, v) (``geod1``/``geod2``)."""
+    if man == MAN_SPHERE:
+        _sphere.constraint_acceleration_k(q, v, out)
+        return
+    J = np.empty((2, 3))
+    H = np.empty((2, 3, 3))
+    r = np.empty(2)
+    lam = np.empty(2)
+    k = codim_k(man)
+    Dh_k(man, q, J)
+    D2h_k(man, q, H)
+    for a in range(k):
+        s = 0.0
+        for i in range(3):
+            for j in range(3):
+                s += H[a, i, j] * v[i] * v[j]
+        r[a] = s
+    _normal_solve(J, k, r, lam)
+    for j in range(3):
+        s = 0.0
+        for a in range(k):
+            s += J[a, j] * -lam[a]
+        out[j] = s
+
+
+@kernel
+def project_point_k(man, q, out, tol, maxiter):
+    """Gauss-Newton onto h⁻¹(0): out = q, then out ← out − Jᵀ(JJᵀ)⁻¹ h(out) until max |h| ≤ tol (at most
+    ``maxiter`` steps). out may alias q. MAN_SPHERE: q/|q|."""
+    if man == MAN_SPHERE:
+        _sphere.project_point_k(q, out)
+        return
+    J = np.empty((2, 3))
+    r = np.empty(2)
+    lam = np.empty(2)
+    k = codim_k(man)
+    for i in range(3):
+        out[i] = q[i]
+    for _ in range(maxiter):
+        h_k(man, out, r)
+        worst = 0.0
+        for a in range(k):
+            worst = max(worst, abs(r[a]))
+        if worst <= tol:
+            break
+        Dh_k(man, out, J)
+        _normal_solve(J, k, r, lam)
+        for j in range(3):
+            s = 0.0
+            for a in range(k):
+                s += J[a, j] * lam[a]
+            out[j] = out[j] - s
+
+
+@kernel
+def drift_k(man, q, v):
+    """(max_a |h_a(q)|, max_a |(Dh(q) v)_a|): the distance of (q, v) from TM (nan if any entry is nan)."""
+    J = np.empty((2, 3))
+    r = np.empty(2)
+    k = codim_k(man)
+    h_k(man, q, r)
+    Dh_k(man, q, J)
+    dh, dv = abs(r[0]), abs(J[0, 0] * v[0] + J[0, 1] * v[1] + J[0, 2] * v[2])
+    for a in range(1, k):
+        x = abs(r[a])
+        y = abs(J[a, 0] * v[0] + J[a, 1] * v[1] + J[a, 2] * v[2])
+        dh = x if (x > dh or x != x) else dh
+        dv = y if (y > dv or y != y) else dv
+    return dh, dv
+
+
+# --------------------------------------------------------------------------------------------- batch API --
+@gufunc("void(int64, float64[:], float64[:], float64[:])", "(),(n),(k)->(k)")
+def _h(man, q, _k, out):
+    h_k(man, q, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:])", "(),(n),(k)->(k,n)")
+def _Dh(man, q, _k, out):
+    Dh_k(man, q, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:,:,:])", "(),(n),(k)->(k,n,n)")
+def _D2h(man, q, _k, out):
+    D2h_k(man, q, out)
+
+
+@gufunc("void(int64, float64[:], float64[:,:])", "(),(n)->(n,n)")
+def _tangent_projector(man, q, out):
+    tangent_projector_k(man, q, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:])", "(),(n),(n)->(n)")
+def _project_tangent(man, q, v, out):
+    project_tangent_k(man, q, v, out)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:])", "(),(n),(n)->(n)")
+def _constraint_acceleration(man, q, v, out):
+    constraint_acceleration_k(man, q, v, out)
+
+
+@gufunc("void(int64, float64, int64, float64[:], float64[:])", "(),(),(),(n)->(n)")
+def _project_point(man, tol, maxiter, q, out):
+    project_point_k(man, q, out, tol, maxiter)
+
+
+@gufunc("void(int64, float64[:], float64[:], float64[:], float64[:])", "(),(n),(n)->(),()")
+def _drift(man, q, v, dh, dv):
+    dh[0], dv[0] = drift_k(man, q, v)
+
+
+def level_set_functions(man: int, codim: int):
+    """Batch h, Dh, D²h of the level set with kernel code ``man``: ``(..., 3)`` → ``(..., k)``, ``(..., k, 3)``,
+    ``(..., k, 3, 3)``."""
+    k = dummy(codim)
+    return (lambda q: _h(man, q, k)), (lambda q: _Dh(man, q, k)), (lambda q: _D2h(man, q, k))
 
 
 @dataclass(frozen=True)
@@ -44,6 +286,7 @@ class EmbeddedManifold:
 
     ``D2h(q)[..., a, i, j] = ∂²h_a/∂q_i∂q_j``. The interface (method names) is the one of
     ``pipeline.geometry.sphere.Sphere``, so ``control.agat.agat_control`` and ``integrate.simulate`` accept either.
+    h, Dh, D2h are the batch wrappers of the level set's kernels; the methods run the kernels of ``kernel_code``.
     """
 
     name: str
@@ -52,85 +295,58 @@ class EmbeddedManifold:
     h: Callable[[Array], Array]
     Dh: Callable[[Array], Array]
     D2h: Callable[[Array], Array]
-    newton_tol: float = 1e-14
-    newton_maxiter: int = 50
+    kernel_code: int
+    newton_tol: float = NEWTON_TOL
+    newton_maxiter: int = NEWTON_MAXITER
 
     # ------------------------------------------------------------------------------------------- constraint --
     def constraint_residual(self, q: Array) -> Array:
         """h(q), shape ``(..., k)`` (zero on M)."""
         return self.h(np.asarray(q, dtype=float))
 
-    def _normal_solve(self, J: Array, r: Array) -> Array:
-        """(JJᵀ)⁻¹ r for J ``(..., k, m)``, r ``(..., k)`` → ``(..., k)``."""
-        G = J @ np.swapaxes(J, -1, -2)
-        return np.linalg.solve(G, r[..., None])[..., 0]
-
     # ------------------------------------------------------------------------------------- tangent geometry --
     def tangent_projector(self, q: Array) -> Array:
         """P_q = I − Jᵀ(JJᵀ)⁻¹J, the orthogonal projector onto ker Dh(q) = T_qM; shape ``(..., m, m)``."""
-        J = self.Dh(np.asarray(q, dtype=float))
-        G = J @ np.swapaxes(J, -1, -2)
-        return np.eye(self.dim_ambient) - np.swapaxes(J, -1, -2) @ np.linalg.solve(G, J)
+        return _tangent_projector(self.kernel_code, q)
 
     def project_tangent(self, q: Array, v: Array) -> Array:
         """P_q v = v − Jᵀ(JJᵀ)⁻¹J v, shape ``(..., m)``."""
-        J = self.Dh(np.asarray(q, dtype=float))
-        v = np.asarray(v, dtype=float)
-        return v - _mv(np.swapaxes(J, -1, -2), self._normal_solve(J, _mv(J, v)))
+        return _project_tangent(self.kernel_code, q, v)
 
     def constraint_acceleration(self, q: Array, v: Array) -> Array:
         """a_N(q, v) = Jᵀλ with λ = −(JJᵀ)⁻¹ D²h(q)(v, v) (``geod1``/``geod2``), shape ``(..., m)``.
 
         Free motion on M is γ̈ = a_N(γ, γ̇); it keeps ḧ(γ) = D²h(γ̇, γ̇) + Dh γ̈ = 0.
         """
-        q = np.asarray(q, dtype=float)
-        v = np.asarray(v, dtype=float)
-        J = self.Dh(q)
-        lam = -self._normal_solve(J, _quad(self.D2h(q), v))
-        return _mv(np.swapaxes(J, -1, -2), lam)
+        return _constraint_acceleration(self.kernel_code, q, v)
 
     # ------------------------------------------------------------------------------------------ projections --
     def project_point(self, q: Array) -> Array:
-        """Gauss-Newton onto h⁻¹(0): q ← q − Jᵀ(JJᵀ)⁻¹ h(q) until max |h| ≤ newton_tol. Shape ``(..., m)``.
+        """Gauss-Newton onto h⁻¹(0): q ← q − Jᵀ(JJᵀ)⁻¹ h(q) until max |h| ≤ newton_tol (per point). Shape ``(..., m)``.
 
         Meant for points near M (the integrator's drift, an initial state close to M). A point far from M may land on
         a point of M that is not its nearest; a manifold with a global parametrisation offers a global search
         (``lissajous.nearest_point``).
         """
-        q = np.array(q, dtype=float, copy=True)
-        for _ in range(self.newton_maxiter):
-            r = self.h(q)
-            if np.max(np.abs(r)) <= self.newton_tol:
-                break
-            J = self.Dh(q)
-            q = q - _mv(np.swapaxes(J, -1, -2), self._normal_solve(J, r))
-        return q
+        return _project_point(self.kernel_code, self.newton_tol, self.newton_maxiter, q)
 
     def project_state(self, q: Array, v: Array) -> tuple[Array, Array]:
         """(q, v) ↦ (project_point(q), P v at that point): a state of TM. Shapes ``(..., m)``."""
         qn = self.project_point(q)
-        return qn, self.project_tangent(qn, np.asarray(v, dtype=float))
+        return qn, self.project_tangent(qn, v)
 
     def drift(self, q: Array, v: Array) -> tuple[Array, Array]:
         """Distance of (q, v) from TM: (max_a |h_a(q)|, max_a |(Dh(q) v)_a|), shapes ``(...)``."""
-        q = np.asarray(q, dtype=float)
-        return np.max(np.abs(self.h(q)), axis=-1), np.max(np.abs(_mv(self.Dh(q), np.asarray(v, dtype=float))),
-                                                            axis=-1)
+        return _drift(self.kernel_code, q, v)
 
 
 # ------------------------------------------------------------------------------------------------------ S² --
-def _sphere_h(q: Array) -> Array:
-    return (dot(q, q) - 1.0)[..., None]
-
-
-def _sphere_Dh(q: Array) -> Array:
-    return 2.0 * q[..., None, :]
-
-
-def _sphere_D2h(q: Array) -> Array:
-    return np.broadcast_to(2.0 * np.eye(3), q.shape[:-1] + (1, 3, 3))
-
+_sphere_h, _sphere_Dh, _sphere_D2h = level_set_functions(MAN_SPHERE_LEVEL_SET, 1)
 
 SPHERE_AS_LEVEL_SET = EmbeddedManifold(name="S2 (level set)", dim_ambient=3, codim=1, h=_sphere_h, Dh=_sphere_Dh,
-                                       D2h=_sphere_D2h)
+                                       D2h=_sphere_D2h, kernel_code=MAN_SPHERE_LEVEL_SET)
 """S² = h⁻¹(0), h(q) = |q|² − 1: the general formulas, for comparison with ``sphere.SPHERE``'s closed forms."""
+
+# The level-set kernels of L (h_k, Dh_k, D2h_k), resolved when a dispatching kernel is first compiled. lissajous
+# imports EmbeddedManifold from this module, hence the import at the end (it works in either import order).
+from . import lissajous as _liss  # noqa: E402
