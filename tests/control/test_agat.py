@@ -102,8 +102,9 @@ def test_min_norm_solution_equals_pseudo_inverse_for_every_rank(rank):
 
 
 def test_min_norm_rank_one_path_holds_on_the_law_matrices():
-    """On S² the law's matrix M = P_E d1E P_γ has rank one at random states (all rows take the fast path) and the
-    control equals the one from numpy's pseudo-inverse to 1e-12 relative."""
+    """On S² the law's matrix M = P_E d1E P_γ has rank one at random states (all rows take the fast path), the law's
+    system (M, b) is the one built from E's tensors here, and the control equals numpy's pseudo-inverse solution
+    M⁺b to 1e-12 relative."""
     from pipeline.control import agat as agat_mod
 
     q, v, qr, vr, ar = random_states(300, 4)
@@ -112,10 +113,7 @@ def test_min_norm_rank_one_path_holds_on_the_law_matrices():
     M = sphere.tangent_projector(E) @ A1 @ sphere.tangent_projector(q)
     minors = np.linalg.svd(M, compute_uv=False)
     assert np.all(minors[:, 1] <= agat_mod.PINV_RCOND * minors[:, 0])
-    original = agat_mod.min_norm_tangent_solution
-    try:
-        agat_mod.min_norm_tangent_solution = _pinv_solution
-        u_ref = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
-    finally:
-        agat_mod.min_norm_tangent_solution = original
+    M_law, b_law = agat_mod.law_system("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+    np.testing.assert_allclose(M_law, M, rtol=0, atol=1e-13 * np.max(np.abs(M)))
+    u_ref = _pinv_solution(M_law, b_law)
     np.testing.assert_allclose(u, u_ref, rtol=1e-12, atol=1e-12 * np.max(np.abs(u_ref)))

@@ -1,0 +1,129 @@
+"""Closed-loop kernels of the Lissajous family (``pipeline.families.lissajous``) for the compiled integrator
+(contract of /work/notes/core_interface.md: ``field``, ``project``, ``drift``, ``error``).
+
+State x, length 6:  x = (γ, γ̇)  (``families.lissajous.split``); the reference is analytic in t (no state).
+
+Parameter vector p, length 5 (build it with ``params``):
+
+    p[0]  law code: 0 = agat exact, 1 = agat printed (Theorem 1, ``thm11``; E = eq. ``confige``, ψ = x)
+    p[1]  K_p
+    p[2]  F_diss (≤ 0)
+    p[3]  reference code: 0 = psi1_of_sin_t (γ_r = ψ1(sin t)), 1 = psi1_of_t (γ_r = ψ1(t))
+    p[4]  t_ref: the time at which ``error(x, p)`` evaluates the reference (the contract's error has no t; the
+          caller sets p[4] = t before calling it, or calls ``error_at(t, x, p)``)
+
+Closed loop: γ̈ = a_N(γ, γ̇) + u (``geod1``/``geod2`` with a control), u from Theorem 1 with the exact derivatives
+(γ_r, γ̇_r, γ̈_r) of the analytic reference. A singular law writes u = (inf, inf, inf); an unknown law or reference
+code writes nan. ``project`` is Gauss-Newton onto L (tolerance 1e-14, at most 50 steps, as
+``EmbeddedManifold.project_state``) followed by the tangential part of γ̇ there; ``drift`` is
+max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|); ``error`` is the shorter arc length along L between γ and γ_r(t_ref)
+(grid search + Newton for the parameters, Gauss-Legendre arc length: ``lissajous.arc_distance``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry import embedded, lissajous as liss
+from ..geometry.embedded import MAN_LISSAJOUS
+from ..geometry.linalg import kernel, nanmax2
+from . import agat
+from .error_maps import EM_LISSAJOUS
+
+DIM = 6
+N_PARAMS = 5
+P_LAW, P_KP, P_FDISS, P_REF, P_TREF = 0, 1, 2, 3, 4
+LAW_AGAT_EXACT, LAW_AGAT_PRINTED = 0, 1
+REF_PSI1_OF_SIN_T, REF_PSI1_OF_T = 0, 1
+REFERENCES = ("psi1_of_sin_t", "psi1_of_t")
+_E_X = np.array([1.0, 0.0, 0.0])
+"""∇ψ for ψ = x (``families.lissajous.NAVIGATION``)."""
+
+
+def params(variant: str | int = "exact", kp: float = 1.0, f_diss: float = 0.0, reference: str | int = "psi1_of_t",
+           t_ref: float = 0.0) -> np.ndarray:
+    """p for the kernels of this module (layout in the module docstring); variant and reference by name or code."""
+    law = variant if isinstance(variant, (int, np.integer)) else agat.variant_code(variant)
+    if isinstance(reference, (int, np.integer)):
+        ref = int(reference)
+    elif reference in REFERENCES:
+        ref = REFERENCES.index(reference)
+    else:
+        raise ValueError(f"reference kind {reference!r}: expected one of {REFERENCES}")
+    return np.array([float(law), float(kp), float(f_diss), float(ref), float(t_ref)], dtype=np.float64)
+
+
+def params_from_spec(spec) -> np.ndarray:
+    """p of a RunSpec of the Lissajous family (controller variant/kp/f_diss, experiment.reference kind)."""
+    c = spec.controller
+    return params(c.variant, c.kp, float(c.f_diss), spec.experiment.reference)
+
+
+@kernel
+def reference_k(ref, t, qr, vr, ar):
+    """(γ_r, γ̇_r, γ̈_r) at time t, exact derivatives (``families.lissajous.reference``):
+    psi1_of_sin_t: ψ1(sin t), ψ1'(sin t) cos t, ψ1''(sin t) cos² t − ψ1'(sin t) sin t;  psi1_of_t: ψ1, ψ1', ψ1''."""
+    if ref == REF_PSI1_OF_SIN_T:
+        s, c = np.sin(t), np.cos(t)
+        liss.psi1_k(s, qr)
+        liss.dpsi1_k(s, vr)
+        liss.ddpsi1_k(s, ar)
+        for i in range(3):
+            d = vr[i]
+            vr[i] = d * c
+            ar[i] = ar[i] * c * c - d * s
+    elif ref == REF_PSI1_OF_T:
+        liss.psi1_k(t, qr)
+        liss.dpsi1_k(t, vr)
+        liss.ddpsi1_k(t, ar)
+    else:
+        qr[:] = np.nan
+        vr[:] = np.nan
+        ar[:] = np.nan
+
+
+@kernel
+def field(t, x, p, dx, u):
+    """dx = ẋ = (γ̇, a_N(γ, γ̇) + u) and u = Theorem 1's control at (t, x) (dx must not alias x)."""
+    q, v = x[0:3], x[3:6]
+    r = np.empty((3, 3))
+    qr, vr, ar = r[0], r[1], r[2]
+    reference_k(int(p[3]), t, qr, vr, ar)
+    law = int(p[0])
+    if law == LAW_AGAT_EXACT or law == LAW_AGAT_PRINTED:
+        agat.agat_u_k(law, p[1], p[2], MAN_LISSAJOUS, EM_LISSAJOUS, _E_X, q, v, qr, vr, ar, u)
+    else:
+        u[:] = np.nan
+    a = dx[3:6]
+    embedded.constraint_acceleration_k(MAN_LISSAJOUS, q, v, a)
+    for i in range(3):
+        dx[i] = v[i]
+        a[i] = a[i] + u[i]
+
+
+@kernel
+def project(x, p):
+    """In place: γ ← Gauss-Newton projection onto L, γ̇ ← its tangential part at the new γ."""
+    q, v = x[0:3], x[3:6]
+    embedded.project_point_k(MAN_LISSAJOUS, q, q, embedded.NEWTON_TOL, embedded.NEWTON_MAXITER)
+    embedded.project_tangent_k(MAN_LISSAJOUS, q, v, v)
+
+
+@kernel
+def drift(x, p):
+    """max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|) (nan propagates)."""
+    dh, dv = embedded.drift_k(MAN_LISSAJOUS, x[0:3], x[3:6])
+    return nanmax2(dh, dv)
+
+
+@kernel
+def error_at(t, x, p):
+    """Shorter arc length along L between γ and γ_r(t)."""
+    r = np.empty((3, 3))
+    reference_k(int(p[3]), t, r[0], r[1], r[2])
+    return liss.arc_distance_k(x[0:3], r[0])
+
+
+@kernel
+def error(x, p):
+    """Shorter arc length along L between γ and γ_r(p[4]) (see p[4] in the module docstring)."""
+    return error_at(p[4], x, p)
