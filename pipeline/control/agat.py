@@ -137,14 +137,15 @@ def min_norm_k(M, b, out):
 def law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
     """The law's linear system M u = b, M = P_{T_E} d1E P_{T_γ}, b = P_{T_E} rhs (module docstring, variant code
     ``variant``: 0 exact, 1 printed). Writes M (3 × 3) and b (3)."""
-    E = np.empty(3)
-    A1 = np.empty((3, 3))
-    A2 = np.empty((3, 3))
-    T = np.empty((3, 3, 3))
-    PE = np.empty((3, 3))
-    Pq = np.empty((3, 3))
-    W = np.empty((3, 3))
-    w = np.empty((8, 3))
+    buf = np.empty(99)  # one allocation: E 3, A1 9, A2 9, T 27, PE 9, Pq 9, W 9, eight 3-vectors 24
+    E = buf[0:3]
+    A1 = buf[3:12].reshape((3, 3))
+    A2 = buf[12:21].reshape((3, 3))
+    T = buf[21:48].reshape((3, 3, 3))
+    PE = buf[48:57].reshape((3, 3))
+    Pq = buf[57:66].reshape((3, 3))
+    W = buf[66:75].reshape((3, 3))
+    w = buf[75:99].reshape((8, 3))
     Edot, d11, d12, d21, d22, A2ar, aN, rhs = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
     em_k.E_k(em, q, qr, E)
     em_k.d1E_k(em, q, qr, A1)
@@ -182,8 +183,9 @@ def law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
 def agat_u_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, out):
     """out = Theorem 1's control u ∈ T_γM (``thm11``) for one state; all entries inf where the law is singular
     (a non-finite entry of M or b)."""
-    M = np.empty((3, 3))
-    b = np.empty(3)
+    buf = np.empty(12)
+    M = buf[0:9].reshape((3, 3))
+    b = buf[9:12]
     law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b)
     for i in range(3):
         for j in range(3):

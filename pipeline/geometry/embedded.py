@@ -103,35 +103,28 @@ def D2h_k(man, q, out):
 
 
 @kernel
-def _normal_solve(J, k, r, out):
-    """out[:k] = (JJᵀ)⁻¹ r for J ``(k, 3)``, k ∈ {1, 2} (Cramer's rule on the 2 × 2 Gram matrix)."""
-    if k == 1:
-        out[0] = r[0] / (J[0, 0] * J[0, 0] + J[0, 1] * J[0, 1] + J[0, 2] * J[0, 2])
-        return
+def _normal_solve(J, k, r0, r1):
+    """(JJᵀ)⁻¹ (r0, r1) for J ``(k, 3)``, k ∈ {1, 2} (Cramer's rule on the 2 × 2 Gram matrix); returns 2 numbers
+    (the second is 0 for k = 1)."""
     g00 = J[0, 0] * J[0, 0] + J[0, 1] * J[0, 1] + J[0, 2] * J[0, 2]
+    if k == 1:
+        return r0 / g00, 0.0
     g01 = J[0, 0] * J[1, 0] + J[0, 1] * J[1, 1] + J[0, 2] * J[1, 2]
     g11 = J[1, 0] * J[1, 0] + J[1, 1] * J[1, 1] + J[1, 2] * J[1, 2]
     det = g00 * g11 - g01 * g01
-    r0, r1 = r[0], r[1]
-    out[0] = (g11 * r0 - g01 * r1) / det
-    out[1] = (g00 * r1 - g01 * r0) / det
+    return (g11 * r0 - g01 * r1) / det, (g00 * r1 - g01 * r0) / det
 
 
 @kernel
 def _level_set_project_tangent(man, q, v, out):
-    J = np.empty((2, 3))
-    r = np.empty(2)
-    lam = np.empty(2)
+    J = np.zeros((2, 3))
     k = codim_k(man)
     Dh_k(man, q, J)
-    for a in range(k):
-        r[a] = J[a, 0] * v[0] + J[a, 1] * v[1] + J[a, 2] * v[2]
-    _normal_solve(J, k, r, lam)
+    r0 = J[0, 0] * v[0] + J[0, 1] * v[1] + J[0, 2] * v[2]
+    r1 = J[1, 0] * v[0] + J[1, 1] * v[1] + J[1, 2] * v[2]
+    l0, l1 = _normal_solve(J, k, r0, r1)
     for j in range(3):
-        s = 0.0
-        for a in range(k):
-            s += J[a, j] * lam[a]
-        out[j] = v[j] - s
+        out[j] = v[j] - (J[0, j] * l0 + J[1, j] * l1)
 
 
 @kernel
@@ -140,14 +133,13 @@ def tangent_projector_k(man, q, out):
     if man == MAN_SPHERE:
         _sphere.tangent_projector_k(q, out)
         return
-    e = np.empty(3)
-    col = np.empty(3)
+    J = np.zeros((2, 3))
+    k = codim_k(man)
+    Dh_k(man, q, J)
     for j in range(3):
-        e[:] = 0.0
-        e[j] = 1.0
-        _level_set_project_tangent(man, q, e, col)
+        l0, l1 = _normal_solve(J, k, J[0, j], J[1, j])
         for i in range(3):
-            out[i, j] = col[i]
+            out[i, j] = (1.0 if i == j else 0.0) - (J[0, i] * l0 + J[1, i] * l1)
 
 
 @kernel
@@ -165,25 +157,20 @@ def constraint_acceleration_k(man, q, v, out):
     if man == MAN_SPHERE:
         _sphere.constraint_acceleration_k(q, v, out)
         return
-    J = np.empty((2, 3))
-    H = np.empty((2, 3, 3))
-    r = np.empty(2)
-    lam = np.empty(2)
+    J = np.zeros((2, 3))
+    H = np.zeros((2, 3, 3))
     k = codim_k(man)
     Dh_k(man, q, J)
     D2h_k(man, q, H)
-    for a in range(k):
-        s = 0.0
-        for i in range(3):
-            for j in range(3):
-                s += H[a, i, j] * v[i] * v[j]
-        r[a] = s
-    _normal_solve(J, k, r, lam)
+    r0 = 0.0
+    r1 = 0.0
+    for i in range(3):
+        for j in range(3):
+            r0 += H[0, i, j] * v[i] * v[j]
+            r1 += H[1, i, j] * v[i] * v[j]
+    l0, l1 = _normal_solve(J, k, r0, r1)
     for j in range(3):
-        s = 0.0
-        for a in range(k):
-            s += J[a, j] * -lam[a]
-        out[j] = s
+        out[j] = J[0, j] * -l0 + J[1, j] * -l1
 
 
 @kernel
@@ -193,9 +180,8 @@ def project_point_k(man, q, out, tol, maxiter):
     if man == MAN_SPHERE:
         _sphere.project_point_k(q, out)
         return
-    J = np.empty((2, 3))
-    r = np.empty(2)
-    lam = np.empty(2)
+    J = np.zeros((2, 3))
+    r = np.zeros(2)
     k = codim_k(man)
     for i in range(3):
         out[i] = q[i]
@@ -207,12 +193,9 @@ def project_point_k(man, q, out, tol, maxiter):
         if worst <= tol:
             break
         Dh_k(man, out, J)
-        _normal_solve(J, k, r, lam)
+        l0, l1 = _normal_solve(J, k, r[0], r[1])
         for j in range(3):
-            s = 0.0
-            for a in range(k):
-                s += J[a, j] * lam[a]
-            out[j] = out[j] - s
+            out[j] = out[j] - (J[0, j] * l0 + J[1, j] * l1)
 
 
 @kernel

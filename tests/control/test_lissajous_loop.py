@@ -1,0 +1,124 @@
+"""The Lissajous closed-loop kernels (pipeline.control.lissajous_loop): the field realises the designed error
+dynamics errdyn along an integrated trajectory (exact law), the analytic reference has exact derivatives, projection
+lands on TL and is idempotent, error() is the arc distance of the batch API, bad codes give nan."""
+import numpy as np
+import pytest
+
+from pipeline.control import lissajous_loop as LL
+from pipeline.control.agat import error_velocity
+from pipeline.control.error_maps import LISSAJOUS_ERROR_MAP as EM
+from pipeline.geometry import lissajous as liss
+
+KP, FD = 2.0, -1.5
+M = liss.LISSAJOUS
+
+
+def _ref(kind, t):
+    r = np.empty((3, 3))
+    LL.reference_k(LL.REFERENCES.index(kind), t, r[0], r[1], r[2])
+    return r
+
+
+def _rk4(x0, p, dt, n):
+    x = x0.copy()
+    xs = [x.copy()]
+    k = np.empty((4, 6))
+    u = np.empty(3)
+    for i in range(n):
+        t = i * dt
+        LL.field(t, x, p, k[0], u)
+        LL.field(t + dt / 2, x + dt / 2 * k[0], p, k[1], u)
+        LL.field(t + dt / 2, x + dt / 2 * k[1], p, k[2], u)
+        LL.field(t + dt, x + dt * k[2], p, k[3], u)
+        x = x + dt / 6 * (k[0] + 2 * k[1] + 2 * k[2] + k[3])
+        LL.project(x, p)
+        xs.append(x.copy())
+    return np.array(xs)
+
+
+def _errdyn_residual(kind, xs, dt):
+    """Relative residual of P_TE(Ë) = P_TE(−K_p∇ψ(E) + F_diss Ė) at interior grid points, Ė from eq:73 at the
+    recorded states and the analytic reference, Ë by central differences of Ė (independent of the law)."""
+    t = dt * np.arange(len(xs))
+    r = np.array([_ref(kind, s) for s in t])
+    q, v = xs[:, 0:3], xs[:, 3:6]
+    E = EM.E(q, r[:, 0])
+    Ed = error_velocity(EM, q, v, r[:, 0], r[:, 1])
+    Edd = (Ed[2:] - Ed[:-2]) / (2 * dt)
+    designed = -KP * np.array([1.0, 0.0, 0.0]) + FD * Ed[1:-1]
+    res = np.linalg.norm(M.project_tangent(E[1:-1], Edd - designed), axis=-1)
+    return res / (1 + np.linalg.norm(M.project_tangent(E[1:-1], designed), axis=-1))
+
+
+@pytest.mark.parametrize("kind", LL.REFERENCES)
+def test_exact_field_realises_designed_error_dynamics(kind):
+    """errdyn holds along a 0.3 s RK4 trajectory of the exact law from γ(0) = ψ1(1.5), γ̇(0) = 0 (law gain ≥ 1 on it):
+    the residual is the O(dt²) error of the central differences — ≤ 1e-4 at dt = 5e-4 and 4 times (3.8–4.2) smaller
+    than at dt = 1e-3, so it vanishes in the limit. The printed law leaves a residual > 1e-2."""
+    x0 = np.r_[liss.psi1(1.5), 0.0, 0.0, 0.0]
+    p = LL.params("exact", KP, FD, kind)
+    coarse, fine = (np.max(_errdyn_residual(kind, _rk4(x0, p, dt, round(0.3 / dt)), dt)) for dt in (1e-3, 5e-4))
+    assert fine <= 1e-4 and 3.8 <= coarse / fine <= 4.2
+    xs = _rk4(x0, LL.params("printed", KP, FD, kind), 5e-4, 600)
+    assert np.max(_errdyn_residual(kind, xs, 5e-4)) > 1e-2
+
+
+@pytest.mark.parametrize("kind", LL.REFERENCES)
+def test_reference_is_on_L_with_exact_derivatives(kind):
+    """γ_r(t) ∈ L (|h| ≤ 1e-14); γ̇_r, γ̈_r equal central differences of γ_r, γ̇_r (step 1e-5, tolerance 1e-8)."""
+    s = 1e-5
+    for t in np.linspace(0.0, 7.0, 15):
+        r = _ref(kind, t)
+        assert np.max(np.abs(liss.h(r[0]))) <= 1e-14
+        np.testing.assert_allclose(r[1], (_ref(kind, t + s)[0] - _ref(kind, t - s)[0]) / (2 * s), atol=1e-8)
+        np.testing.assert_allclose(r[2], (_ref(kind, t + s)[1] - _ref(kind, t - s)[1]) / (2 * s), atol=1e-8)
+
+
+def test_field_layout():
+    """ẋ = (γ̇, a_N(γ, γ̇) + u) with a_N of the batch API, and u ∈ T_γL."""
+    x = np.r_[liss.psi1(2.0), 0.7 * liss.dpsi1(2.0)]
+    dx, u = np.empty(6), np.empty(3)
+    LL.field(0.4, x, LL.params("exact", KP, FD, "psi1_of_t"), dx, u)
+    np.testing.assert_array_equal(dx[0:3], x[3:6])
+    np.testing.assert_allclose(dx[3:6], M.constraint_acceleration(x[0:3], x[3:6]) + u, rtol=0, atol=1e-14)
+    assert np.max(np.abs(liss.Dh(x[0:3]) @ u)) <= 1e-12 * (1 + np.linalg.norm(u))
+
+
+def test_project_lands_on_TL_and_is_idempotent():
+    """project(): drift ≤ 1e-13 afterwards from states within 1e-3 of TL, it equals the batch
+    EmbeddedManifold.project_state, and projecting again moves the state by at most 1e-15."""
+    rng = np.random.default_rng(5)
+    p = LL.params()
+    for t in rng.uniform(0, 2 * np.pi, 40):
+        x = np.r_[liss.psi1(t), rng.normal(size=3)] + 1e-3 * rng.normal(size=6)
+        assert LL.drift(x, p) > 1e-5
+        y = x.copy()
+        LL.project(y, p)
+        assert LL.drift(y, p) <= 1e-13
+        qb, vb = M.project_state(x[:3], x[3:])
+        np.testing.assert_allclose(y, np.r_[qb, vb], rtol=0, atol=1e-15)
+        z = y.copy()
+        LL.project(z, p)
+        assert np.max(np.abs(z - y)) <= 1e-15
+        assert LL.drift(x, p) == np.maximum(*M.drift(x[:3], x[3:]))
+
+
+@pytest.mark.parametrize("kind", LL.REFERENCES)
+def test_error_is_the_arc_distance(kind):
+    """error(x, p) with p[4] = t and error_at(t, x, p) equal lissajous.arc_distance(γ, γ_r(t)) of the batch API."""
+    rng = np.random.default_rng(6)
+    p = LL.params("exact", KP, FD, kind)
+    for t, s in rng.uniform(0, 2 * np.pi, (20, 2)):
+        x = np.r_[liss.psi1(s), 0.0, 0.0, 0.0]
+        p[LL.P_TREF] = t
+        expect = liss.arc_distance(x[:3], _ref(kind, t)[0])
+        assert LL.error(x, p) == expect == LL.error_at(t, x, p)
+
+
+def test_unknown_codes_give_nan():
+    x = np.r_[liss.psi1(1.0), 0.0, 0.0, 0.0]
+    dx, u = np.empty(6), np.empty(3)
+    LL.field(0.0, x, np.array([5.0, KP, FD, 1.0, 0.0]), dx, u)
+    assert np.all(np.isnan(u))
+    LL.field(0.0, x, np.array([0.0, KP, FD, 9.0, 0.0]), dx, u)
+    assert not np.any(np.isfinite(u))

@@ -1,0 +1,131 @@
+"""The S² closed-loop kernels (pipeline.control.s2_loop): the field realises the designed error dynamics errdyn
+along an integrated trajectory (exact law), the reference half is the dummy pendulum of eq. 130, projection lands
+on TS² × TS² and is idempotent, error() is the great-circle angle, singular states give non-finite u."""
+import numpy as np
+import pytest
+
+from pipeline.control import s2_loop
+from pipeline.control.agat import AgatGains, agat_control, error_velocity
+from pipeline.control.bullo_murray_s2 import lyapunov as bm_lyapunov
+from pipeline.control.error_maps import S2_ERROR_MAP as EM
+from pipeline.control.navigation import HEIGHT_Z
+from pipeline.geometry import sphere
+
+KP, FD, UREF = 3.7, -2.5, np.array([0.3, -0.2, 0.5])
+
+
+def _state(seed):
+    rng = np.random.default_rng(seed)
+    x = rng.normal(size=12)
+    s2_loop.project(x, s2_loop.params())
+    return x
+
+
+def _rk4(x0, p, dt, n):
+    """Classical RK4 with the kernel field and a projection after every step (as the integrator does)."""
+    x = x0.copy()
+    xs, us = [x.copy()], []
+    k = np.empty((4, 12))
+    u = np.empty(3)
+    for i in range(n):
+        t = i * dt
+        s2_loop.field(t, x, p, k[0], u)
+        us.append(u.copy())
+        s2_loop.field(t + dt / 2, x + dt / 2 * k[0], p, k[1], u)
+        s2_loop.field(t + dt / 2, x + dt / 2 * k[1], p, k[2], u)
+        s2_loop.field(t + dt, x + dt * k[2], p, k[3], u)
+        x = x + dt / 6 * (k[0] + 2 * k[1] + 2 * k[2] + k[3])
+        s2_loop.project(x, p)
+        xs.append(x.copy())
+    return np.array(xs), np.array(us)
+
+
+def _errdyn_residual(xs, dt):
+    """|P_TE(Ë − (−K_p∇ψ(E) + F_diss Ė))| / (1 + |P_TE(designed)|) at the interior grid points, with Ė from eq:73
+    at the recorded states and Ë by central differences of Ė along the trajectory (independent of the law)."""
+    q, v, qr, vr = xs[:, 0:3], xs[:, 3:6], xs[:, 6:9], xs[:, 9:12]
+    E = EM.E(q, qr)
+    Ed = error_velocity(EM, q, v, qr, vr)
+    Edd = (Ed[2:] - Ed[:-2]) / (2 * dt)
+    designed = -KP * HEIGHT_Z.grad(E[1:-1]) + FD * Ed[1:-1]
+    r = np.linalg.norm(sphere.project_tangent(E[1:-1], Edd - designed), axis=-1)
+    return r / (1 + np.linalg.norm(sphere.project_tangent(E[1:-1], designed), axis=-1))
+
+
+def test_exact_field_realises_designed_error_dynamics():
+    """errdyn (P_TE Ë = P_TE(−K_p∇ψ(E) + F_diss Ė)) holds along a 0.3 s RK4 trajectory (dt = 1e-3) of the exact law to
+    the accuracy of the central differences (relative residual ≤ 1e-5; O(dt²))."""
+    p = s2_loop.params("agat", "exact", KP, FD, UREF)
+    xs, _ = _rk4(_state(0), p, 1e-3, 300)
+    assert np.all(np.isfinite(xs))
+    assert np.max(_errdyn_residual(xs, 1e-3)) <= 1e-5
+
+
+def test_printed_field_does_not_realise_designed_error_dynamics():
+    """The printed law (thm11 as printed) along the same kind of trajectory leaves an O(1e-2) or larger residual."""
+    p = s2_loop.params("agat", "printed", KP, FD, UREF)
+    xs, _ = _rk4(_state(0), p, 1e-3, 300)
+    assert np.max(_errdyn_residual(xs, 1e-3)) > 1e-2
+
+
+def test_bullo_murray_field_decreases_its_lyapunov_function():
+    """Remark 4: W = K_p(Ψ − Ψ_min) + ½|ė|² does not increase along the RK4 trajectory (steps ≤ 1e-9·W(0))."""
+    p = s2_loop.params("bullo_murray", kp=KP, f_diss=FD, u_ref=UREF)
+    xs, _ = _rk4(_state(1), p, 1e-3, 500)
+    W = bm_lyapunov(AgatGains(KP, FD), EM, HEIGHT_Z, xs[:, 0:3], xs[:, 3:6], xs[:, 6:9], xs[:, 9:12])
+    assert np.max(np.diff(W)) <= 1e-9 * W[0] and W[-1] < W[0]
+
+
+@pytest.mark.parametrize("law, variant", [("agat", "exact"), ("agat", "printed"), ("bullo_murray", "exact")])
+def test_field_layout_and_reference_half(law, variant):
+    """ẋ = (γ̇, −|γ̇|²γ + u, γ̇_r, −|γ̇_r|²γ_r + P_{γ_r}u_ref) with u the law of the batch API for the same p."""
+    x = _state(2)
+    p = s2_loop.params(law, variant, KP, FD, UREF)
+    dx, u = np.empty(12), np.empty(3)
+    s2_loop.field(0.0, x, p, dx, u)
+    q, v, qr, vr = x[0:3], x[3:6], x[6:9], x[9:12]
+    ar = -(vr @ vr) * qr + sphere.project_tangent(qr, UREF)
+    np.testing.assert_allclose(dx[9:12], ar, rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(dx[0:3], v)
+    np.testing.assert_array_equal(dx[6:9], vr)
+    np.testing.assert_allclose(dx[3:6], -(v @ v) * q + u, rtol=0, atol=1e-14)
+    if law == "agat":
+        ub = agat_control(variant, AgatGains(KP, FD), sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)
+        np.testing.assert_allclose(u, ub, rtol=1e-14, atol=1e-14)
+    assert abs(q @ u) < 1e-13  # u ∈ T_γS²
+
+
+def test_project_lands_on_tangent_bundle_and_is_idempotent():
+    """project(): drift ≤ 1e-15 afterwards; projecting again changes nothing beyond rounding (≤ 4e-16, |x| = O(1));
+    drift() is the largest
+    constraint violation of the four (system and reference)."""
+    rng = np.random.default_rng(3)
+    p = s2_loop.params()
+    for _ in range(50):
+        x = _state(int(rng.integers(1 << 30))) + 1e-3 * rng.normal(size=12)
+        d0 = s2_loop.drift(x, p)
+        expect = max(*sphere.drift(x[0:3], x[3:6]), *sphere.drift(x[6:9], x[9:12]))
+        assert d0 == expect and d0 > 1e-5
+        s2_loop.project(x, p)
+        assert s2_loop.drift(x, p) <= 1e-15
+        y = x.copy()
+        s2_loop.project(y, p)
+        assert np.max(np.abs(y - x)) <= 4e-16
+
+
+def test_error_is_the_great_circle_angle():
+    p = s2_loop.params()
+    for seed in range(20):
+        x = _state(seed)
+        assert s2_loop.error(x, p) == sphere.great_circle_angle(x[0:3], x[6:9])
+
+
+def test_singular_states_and_unknown_law_give_non_finite_u():
+    """γ = γ_r (agat: 1/s) and γ = −γ_r (bullo_murray: 1/(1 + c)) give u = inf; a law code outside 0–2 gives nan."""
+    q, v = np.array([0.0, 0.0, 1.0]), np.array([0.1, 0.2, 0.0])
+    dx, u = np.empty(12), np.empty(3)
+    for law, qr in ((0, q), (1, q), (2, -q)):
+        s2_loop.field(0.0, np.r_[q, v, qr, 0.3, 0.0, 0.0], s2_loop.params(law, kp=KP, f_diss=FD), dx, u)
+        assert np.all(np.isinf(u)), law
+    s2_loop.field(0.0, np.r_[q, v, -q, 0.3, 0.0, 0.0], s2_loop.params(7, kp=KP, f_diss=FD), dx, u)
+    assert np.all(np.isnan(u))
