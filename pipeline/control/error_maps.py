@@ -17,8 +17,8 @@ tensors: 3 × 3 × 3); inside kernels a map is named by an integer code,
     EM_S2 = 0  (corrected eq. ``126``, σ = +1)   EM_S2_MIRRORED = 1  (σ = −1)   EM_LISSAJOUS = 2  (eq. ``confige``)
 
 and ``E_k(em, q1, q2, out)``, ``d1E_k``, ``d2E_k``, ``d1d1E_k``, ``d2d1E_k``, ``d2d2E_k`` dispatch on it. The ``ErrorMap``
-objects hold broadcasting batch wrappers of them (and their code as ``kernel_code``). The misprint fixtures
-(``s2_error_map_printed``, ``s2_printed_tensors``, ``liss_printed_tensors``) are plain numpy: only tests use them.
+objects hold broadcasting batch wrappers of them (and their code as ``kernel_code``). The misprinted formulas are
+test fixtures (tests/control/printed.py).
 """
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..geometry.linalg import dot, dot3, gufunc, kernel, outer
+from ..geometry.linalg import dot3, gufunc, kernel
 
 Array = np.ndarray
 
@@ -129,40 +129,6 @@ def s2_d2d1E_k(sign, q1, q2, out):
             out[2, j, k] = -d
 
 
-def _c_s(q1: Array, q2: Array) -> tuple[Array, Array]:
-    """(c, s) in numpy, for the misprint fixtures below."""
-    c = dot(q1, q2)
-    s = np.sqrt(np.maximum(1.0 - c * c, 0.0))
-    return c, s
-
-
-def s2_error_map_printed(q1: Array, q2: Array) -> Array:
-    """Eq. ``126`` exactly as printed: (sqrt(1 − c²), 0, {−c}²). Not on S²; kept only to test the misprint."""
-    c, s = _c_s(q1, q2)
-    return np.stack([s, np.zeros_like(c), (-c) ** 2], axis=-1)
-
-
-def s2_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
-    """The S² tensors exactly as printed after eq. ``126`` (as 3-row arrays in our index convention).
-
-    Printed d1E has ``sqrt(1 − c)`` in the denominator; printed d2d1E/d1d2E have ``q1 q2ᵀ``/``q2 q1ᵀ`` in
-    component 0. Returned literally so that tests can say which map they differentiate.
-    """
-    c, s = _c_s(q1, q2)
-    eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
-    zeros3 = np.zeros_like(q1)
-    zeros33 = np.zeros_like(eye)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        d1E = np.stack([(c / np.sqrt(1.0 - c))[..., None] * q2, zeros3, -q2], axis=-2)
-        d2E = np.stack([(c / s)[..., None] * q1, zeros3, -q1], axis=-2)
-        s3 = (s**3)[..., None, None]
-        d1d1E = np.stack([outer(q2, q2) / s3, zeros33, zeros33], axis=-3)
-        mixed_21 = (outer(q1, q2) - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
-        d2d1E = np.stack([mixed_21, zeros33, -eye], axis=-3)
-        d2d2E = np.stack([outer(q1, q1) / s3, zeros33, zeros33], axis=-3)
-        mixed_12 = (outer(q2, q1) - (c**3)[..., None, None] * eye + c[..., None, None] * eye) / s3
-        d1d2E = np.stack([mixed_12, zeros33, -eye], axis=-3)
-    return {"d1E": d1E, "d2E": d2E, "d1d1E": d1d1E, "d2d1E": d2d1E, "d2d2E": d2d2E, "d1d2E": d1d2E}
 
 
 # --------------------------------------------------------------------------------------------------------------------
@@ -440,32 +406,3 @@ LISSAJOUS_ERROR_MAP = _error_map("lissajous", EM_LISSAJOUS)
 def liss_dE1(qa: Array, qb: Array) -> Array:
     """∂E1/∂qa = −qb/(|qa||qb|) − E1 qa/|qa|² (``onet`` row 1, corrected), shape ``(..., 3)``."""
     return _liss_dE1(qa, qb)
-
-
-def _liss_scalars(q1: Array, q2: Array):
-    """(|q1|, |q2|, E1, β) in numpy, for the misprint fixture below, each ``(...)``."""
-    n1 = np.linalg.norm(q1, axis=-1)
-    n2 = np.linalg.norm(q2, axis=-1)
-    E1 = -dot(q1, q2) / (n1 * n2)
-    beta = np.linalg.norm(np.cross(q1, q2), axis=-1) / (n1 * n2)
-    return n1, n2, E1, beta
-
-
-def liss_printed_tensors(q1: Array, q2: Array) -> dict[str, Array]:
-    """The rows of ``onet``/``twot`` that differ from the corrected ones, exactly as printed.
-
-    - ``d1E_row1``:   −E1 q1/(2|q1|²) − q2/(|q1||q2|)                                       shape ``(..., 3)``;
-    - ``d1d1E_row1``: q1⊗q2/(2|q1|³|q2|) − I E1/(2|q1|²) + E1 q1⊗q1/(2|q1|⁴) − ∂_1E1⊗q1/(2|q1|²)   ``(..., 3, 3)``;
-    - ``d2d1E_row1``: −I/(|q1||q2|) + q2⊗q2/(2|q2|³|q1|) − ∂_2E1⊗q1/(2|q1|²)                  ``(..., 3, 3)``
-      (``q1ᵀ ∂E1/∂q2`` read as the outer product with the q2 index first, our convention).
-    ∂_aE1 inside them is the true partial derivative (the most favourable reading of the print).
-    """
-    n1, n2, E1, _ = _liss_scalars(q1, q2)
-    eye = np.broadcast_to(np.eye(3), q1.shape[:-1] + (3, 3))
-    s = lambda x: x[..., None, None]  # noqa: E731
-    d1E_row1 = -(E1 / (2 * n1**2))[..., None] * q1 - q2 / (n1 * n2)[..., None]
-    d1d1E_row1 = (outer(q1, q2) / s(2 * n1**3 * n2) - s(E1 / (2 * n1**2)) * eye
-                  + s(E1 / (2 * n1**4)) * outer(q1, q1) - outer(liss_dE1(q1, q2), q1) / s(2 * n1**2))
-    d2d1E_row1 = (-eye / s(n1 * n2) + outer(q2, q2) / s(2 * n2**3 * n1)
-                  - outer(liss_dE1(q2, q1), q1) / s(2 * n1**2))
-    return {"d1E_row1": d1E_row1, "d1d1E_row1": d1d1E_row1, "d2d1E_row1": d2d1E_row1}

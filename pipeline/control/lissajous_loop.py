@@ -53,9 +53,9 @@ def params(variant: str | int = "exact", kp: float = 1.0, f_diss: float = 0.0, r
 
 
 def params_from_spec(spec) -> np.ndarray:
-    """p of a RunSpec of the Lissajous family (controller variant/kp/f_diss, experiment.reference kind)."""
-    c = spec.controller
-    return params(c.variant, c.kp, float(c.f_diss), spec.experiment.reference)
+    """p of a RunSpec of the Lissajous family (controller variant, the parsed gains ``spec.gains``, reference kind)."""
+    g = spec.gains
+    return params(spec.controller.variant, g.kp, g.f_diss, spec.experiment.reference)
 
 
 @kernel

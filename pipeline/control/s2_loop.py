@@ -55,9 +55,9 @@ def params(law: str | int = "agat", variant: str = "exact", kp: float = 1.0, f_d
 
 
 def params_from_spec(spec) -> np.ndarray:
-    """p of a RunSpec of the S² family (controller law/variant/kp/f_diss, experiment.reference.u)."""
-    c = spec.controller
-    return params(c.law, c.variant, c.kp, float(c.f_diss), spec.experiment.ref_u)
+    """p of a RunSpec of the S² family (controller law/variant, the parsed gains ``spec.gains``, experiment.reference.u)."""
+    c, g = spec.controller, spec.gains
+    return params(c.law, c.variant, g.kp, g.f_diss, spec.experiment.ref_u)
 
 
 @kernel

@@ -35,7 +35,7 @@ from typing import Callable
 import numpy as np
 
 from . import sphere as _sphere
-from .linalg import dot, dummy, gufunc, kernel
+from .linalg import dummy, gufunc, kernel
 
 Array = np.ndarray
 
@@ -68,6 +68,39 @@ def sphere_D2h_k(q, out):
             out[0, i, j] = 2.0 if i == j else 0.0
 
 
+# ------------------------------------------------------------------------------------ L as a level set --
+# h(x, y, z) = (x² + y² + z² − 2xyz − 1, 4x²y − 2xz − y): the curve of ``pipeline.geometry.lissajous`` (which
+# re-exports these kernels as h_k, Dh_k, D2h_k; they live here so that the dispatch below needs no import of it).
+@kernel
+def lissajous_h_k(q, out):
+    """out[:2] = h(q) = (x² + y² + z² − 2xyz − 1, 4x²y − 2xz − y)."""
+    x, y, z = q[0], q[1], q[2]
+    out[0] = x * x + y * y + z * z - 2.0 * x * y * z - 1.0
+    out[1] = 4.0 * x * x * y - 2.0 * x * z - y
+
+
+@kernel
+def lissajous_Dh_k(q, out):
+    """out[:2, :] = Dh(q), rows (2x − 2yz, 2y − 2xz, 2z − 2xy) and (8xy − 2z, 4x² − 1, −2x)."""
+    x, y, z = q[0], q[1], q[2]
+    out[0, 0], out[0, 1], out[0, 2] = 2.0 * x - 2.0 * y * z, 2.0 * y - 2.0 * x * z, 2.0 * z - 2.0 * x * y
+    out[1, 0], out[1, 1], out[1, 2] = 8.0 * x * y - 2.0 * z, 4.0 * x * x - 1.0, -2.0 * x
+
+
+@kernel
+def lissajous_D2h_k(q, out):
+    """out[:2, :, :] = the Hessians D²h_a (``lissajous.D2h``)."""
+    x, y, z = q[0], q[1], q[2]
+    out[0, 0, 0] = out[0, 1, 1] = out[0, 2, 2] = 2.0
+    out[0, 0, 1] = out[0, 1, 0] = -2.0 * z
+    out[0, 0, 2] = out[0, 2, 0] = -2.0 * y
+    out[0, 1, 2] = out[0, 2, 1] = -2.0 * x
+    out[1, 0, 0] = 8.0 * y
+    out[1, 0, 1] = out[1, 1, 0] = 8.0 * x
+    out[1, 0, 2] = out[1, 2, 0] = -2.0
+    out[1, 1, 1] = out[1, 1, 2] = out[1, 2, 1] = out[1, 2, 2] = 0.0
+
+
 # ----------------------------------------------------------------------------------------- code dispatch --
 @kernel
 def codim_k(man):
@@ -79,7 +112,7 @@ def codim_k(man):
 def h_k(man, q, out):
     """out[:k] = h(q)."""
     if man == MAN_LISSAJOUS:
-        _liss.h_k(q, out)
+        lissajous_h_k(q, out)
     else:
         sphere_h_k(q, out)
 
@@ -88,7 +121,7 @@ def h_k(man, q, out):
 def Dh_k(man, q, out):
     """out[:k, :] = Dh(q)."""
     if man == MAN_LISSAJOUS:
-        _liss.Dh_k(q, out)
+        lissajous_Dh_k(q, out)
     else:
         sphere_Dh_k(q, out)
 
@@ -97,7 +130,7 @@ def Dh_k(man, q, out):
 def D2h_k(man, q, out):
     """out[:k, :, :] = D²h(q)."""
     if man == MAN_LISSAJOUS:
-        _liss.D2h_k(q, out)
+        lissajous_D2h_k(q, out)
     else:
         sphere_D2h_k(q, out)
 
@@ -329,7 +362,3 @@ _sphere_h, _sphere_Dh, _sphere_D2h = level_set_functions(MAN_SPHERE_LEVEL_SET, 1
 SPHERE_AS_LEVEL_SET = EmbeddedManifold(name="S2 (level set)", dim_ambient=3, codim=1, h=_sphere_h, Dh=_sphere_Dh,
                                        D2h=_sphere_D2h, kernel_code=MAN_SPHERE_LEVEL_SET)
 """S² = h⁻¹(0), h(q) = |q|² − 1: the general formulas, for comparison with ``sphere.SPHERE``'s closed forms."""
-
-# The level-set kernels of L (h_k, Dh_k, D2h_k), resolved when a dispatching kernel is first compiled. lissajous
-# imports EmbeddedManifold from this module, hence the import at the end (it works in either import order).
-from . import lissajous as _liss  # noqa: E402

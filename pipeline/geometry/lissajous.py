@@ -24,42 +24,15 @@ from __future__ import annotations
 import numpy as np
 
 from .embedded import MAN_LISSAJOUS, EmbeddedManifold, level_set_functions
+from .embedded import lissajous_D2h_k as D2h_k  # noqa: F401  (the kernels of h, Dh, D²h below)
+from .embedded import lissajous_Dh_k as Dh_k  # noqa: F401
+from .embedded import lissajous_h_k as h_k  # noqa: F401
 from .linalg import dummy, gufunc, kernel
 
 TWO_PI = 2.0 * np.pi
 
 
 # --------------------------------------------------------------------------------------------- constraint h --
-@kernel
-def h_k(q, out):
-    """out[:2] = h(q) = (x² + y² + z² − 2xyz − 1, 4x²y − 2xz − y)."""
-    x, y, z = q[0], q[1], q[2]
-    out[0] = x * x + y * y + z * z - 2.0 * x * y * z - 1.0
-    out[1] = 4.0 * x * x * y - 2.0 * x * z - y
-
-
-@kernel
-def Dh_k(q, out):
-    """out[:2, :] = Dh(q), rows (2x − 2yz, 2y − 2xz, 2z − 2xy) and (8xy − 2z, 4x² − 1, −2x)."""
-    x, y, z = q[0], q[1], q[2]
-    out[0, 0], out[0, 1], out[0, 2] = 2.0 * x - 2.0 * y * z, 2.0 * y - 2.0 * x * z, 2.0 * z - 2.0 * x * y
-    out[1, 0], out[1, 1], out[1, 2] = 8.0 * x * y - 2.0 * z, 4.0 * x * x - 1.0, -2.0 * x
-
-
-@kernel
-def D2h_k(q, out):
-    """out[:2, :, :] = the Hessians D²h_a (``D2h``)."""
-    x, y, z = q[0], q[1], q[2]
-    out[0, 0, 0] = out[0, 1, 1] = out[0, 2, 2] = 2.0
-    out[0, 0, 1] = out[0, 1, 0] = -2.0 * z
-    out[0, 0, 2] = out[0, 2, 0] = -2.0 * y
-    out[0, 1, 2] = out[0, 2, 1] = -2.0 * x
-    out[1, 0, 0] = 8.0 * y
-    out[1, 0, 1] = out[1, 1, 0] = 8.0 * x
-    out[1, 0, 2] = out[1, 2, 0] = -2.0
-    out[1, 1, 1] = out[1, 1, 2] = out[1, 2, 1] = out[1, 2, 2] = 0.0
-
-
 _h, _Dh, _D2h = level_set_functions(MAN_LISSAJOUS, 2)
 
 

@@ -122,3 +122,30 @@ def test_unknown_codes_give_nan():
     assert np.all(np.isnan(u))
     LL.field(0.0, x, np.array([0.0, KP, FD, 9.0, 0.0]), dx, u)
     assert not np.any(np.isfinite(u))
+
+
+@pytest.mark.parametrize("controller", ["agat_exact", "agat_printed"])
+@pytest.mark.parametrize("experiment", ["lissajous_run1", "lissajous_run2"])
+def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experiment, controller):
+    """p = params_from_spec(spec) makes field() the closed loop of pipeline.families.lissajous (vector_field) for the
+    configured runs, at states of TL at several times (relative 1e-12 where the law gain is not small)."""
+    import warnings
+
+    from pipeline.families import lissajous as fam
+
+    spec = make_spec(f"experiment={experiment}", f"controller={controller}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        x0, _ = fam.initial_state(spec)
+    p = LL.params_from_spec(spec)
+    rng = np.random.default_rng(10)
+    for t in (0.0, 0.37, 1.9, 4.2):
+        x = x0 if t == 0.0 else np.r_[liss.psi1(rng.uniform(0, 2 * np.pi)), rng.normal(size=3)]
+        LL.project(x, p)
+        if fam.law_gain(x[:3], _ref(spec.experiment.reference, t)[0]) < 1e-2:
+            continue
+        dx, u = np.empty(6), np.empty(3)
+        LL.field(t, x, p, dx, u)
+        dx_fam, u_fam = fam.vector_field(spec)(t, x)
+        np.testing.assert_allclose(dx, dx_fam, rtol=1e-12, atol=1e-12 * np.max(np.abs(dx_fam)))
+        np.testing.assert_allclose(u, u_fam, rtol=1e-12, atol=1e-12 * np.max(np.abs(u_fam)))

@@ -129,3 +129,28 @@ def test_singular_states_and_unknown_law_give_non_finite_u():
         assert np.all(np.isinf(u)), law
     s2_loop.field(0.0, np.r_[q, v, -q, 0.3, 0.0, 0.0], s2_loop.params(7, kp=KP, f_diss=FD), dx, u)
     assert np.all(np.isnan(u))
+
+
+@pytest.mark.parametrize("controller", ["agat_exact", "agat_printed", "bullo_murray"])
+@pytest.mark.parametrize("experiment", ["s2_run1", "s2_run2"])
+def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experiment, controller):
+    """p = params_from_spec(spec) makes field() the closed loop of pipeline.families.s2 (vector_field) for the
+    configured runs, at the initial state and at perturbed states (relative 1e-13)."""
+    import warnings
+
+    from pipeline.families import s2
+
+    spec = make_spec(f"experiment={experiment}", f"controller={controller}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        x0, _ = s2.initial_state(spec)
+    p = s2_loop.params_from_spec(spec)
+    rng = np.random.default_rng(9)
+    for k in range(5):
+        x = x0 + (0.0 if k == 0 else 0.3) * rng.normal(size=12)
+        s2_loop.project(x, p)
+        dx, u = np.empty(12), np.empty(3)
+        s2_loop.field(0.0, x, p, dx, u)
+        dx_fam, u_fam = s2.vector_field(spec)(0.0, x)
+        np.testing.assert_allclose(dx, dx_fam, rtol=1e-13, atol=1e-13 * np.max(np.abs(dx_fam)))
+        np.testing.assert_allclose(u, u_fam, rtol=1e-13, atol=1e-13 * np.max(np.abs(u_fam)))
