@@ -21,7 +21,7 @@ def test_paper_states_agat_exact_breaks_down_bullo_murray_converges(make_spec, e
     for ctrl in controllers:
         spec = make_spec(f"experiment={experiment}", f"controller={ctrl}")
         x0, _ = s2.initial_state(spec)
-        out = simulate_batch(s2.batch_system(spec), x0[None], BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10))
+        out = simulate_batch(s2.build(spec), x0[None], BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10))
         got[ctrl] = outcome_names(out["outcome"])[0]
     expected = {"agat_exact": "breakdown", "bullo_murray": "converged"}
     assert got == {c: expected[c] for c in controllers}
@@ -36,10 +36,10 @@ def test_agat_exact_breaks_down_from_sampled_states_by_one_of_two_mechanisms(mak
     |L| < 16). The same sample with bullo_murray converges every time."""
     spec = make_spec("experiment=s2_run1", "controller=agat_exact", "controller.u_max=1e4")
     x0, _ = s2.basin_initial_states(spec, 3, 20, 1.0)
-    out = simulate_batch(s2.batch_system(spec), x0, BatchSettings(horizon=20.0, u_max=1e4, rtol=1e-8, atol=1e-10))
+    out = simulate_batch(s2.build(spec), x0, BatchSettings(horizon=20.0, u_max=1e4, rtol=1e-8, atol=1e-10))
     assert list(outcome_names(out["outcome"])) == ["breakdown"] * 20
     theta_b = out["final_error"]
     assert all((th < 0.3) or (th > 3.0) for th in theta_b), theta_b
     bm = make_spec("experiment=s2_run1", "controller=bullo_murray")
-    out_bm = simulate_batch(s2.batch_system(bm), x0, BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10))
+    out_bm = simulate_batch(s2.build(bm), x0, BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10))
     assert list(outcome_names(out_bm["outcome"])) == ["converged"] * 20

@@ -23,30 +23,24 @@ def test_reference_conserves_energy_and_momentum(so3_run):
 
 
 def test_free_body_with_the_system_inertia(so3_run):
-    """The same for a free body with the (non-diagonal) system inertia: the so3_ic1 closed loop with u ≡ 0."""
+    """The same for a free body with the (non-diagonal) system inertia: the so3_ic1 closed loop's kernel with the
+    law code ``free`` (u ≡ 0)."""
     from dataclasses import replace
 
+    from pipeline.control import so3_loop
     from pipeline.families import so3 as fam
     from pipeline.sim.integrate import simulate
 
     spec, _, _, _, _ = so3_run("so3_ic1", "agat_lie")
     loop = fam.build(spec)
-    free = replace(loop, rhs=lambda t, x: _free_rhs(spec, x), control=lambda t, x: np.zeros(np.shape(x)[:-1] + (3,)))
+    p = loop.p.copy()
+    p[so3_loop.I_LAW] = so3_loop.LAW_FREE
+    free = replace(loop, p=p)
     x0, _ = fam.initial_state(spec)
     res = simulate(free, x0, 20.0, 0.01, spec.solver, 1e6)
     _, w, _, _ = fam.split(res.x)
     I = spec.inertia.array
     T, L = energy(I, w), momentum_norm(I, w)
-    assert res.status == "ok"
+    assert res.status == "ok" and np.max(np.abs(free.control(0.0, res.x))) == 0.0
     assert np.max(np.abs(T / T[0] - 1)) < 1e-9 and np.max(np.abs(L / L[0] - 1)) < 1e-9
-    assert np.max(fam.drift(res.x)) <= 1e-9
-
-
-def _free_rhs(spec, x):
-    from pipeline.families import so3 as fam
-    from pipeline.geometry import so3
-    from pipeline.geometry.rigid_body import angular_acceleration
-
-    R, w, Rr, vr = fam.split(x)
-    I, Id = spec.inertia.array, np.asarray(spec.experiment.ref_inertia)
-    return fam.join(R @ so3.hat(w), angular_acceleration(I, w), Rr @ so3.hat(vr), angular_acceleration(Id, vr))
+    assert np.max(free.drift(res.x)) <= 1e-9

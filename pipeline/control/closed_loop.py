@@ -5,7 +5,7 @@ Every family provides four per-state kernels (``@numba.njit(cache=True)``, float
     field(t, x, p, dx, u)   -> None   # writes ẋ into dx (len d) and the control u into u (len 3)
     project(x, p)           -> None   # in place: nearest state on the state manifold
     drift(x, p)             -> float  # distance of x from the state manifold (max constraint violation)
-    error(x, p)             -> float  # tracking error (S²: great-circle angle; L: shorter arc length; SO(3): angle
+    error(t, x, p)          -> float  # tracking error at time t (S²: great-circle angle; L: shorter arc length; SO(3): angle
                                       #                 of R_rᵀR)
 
 ``p`` is the family's 1-D parameter vector (its layout is documented in the family module). A law that is singular
@@ -90,17 +90,46 @@ def drift(fam, x, p):
 
 
 @nb.njit(cache=True)
-def error(fam, x, p):
+def error(fam, t, x, p):
     if fam == FAM_S2:
-        return s2_loop.error(x, p)
+        return s2_loop.error(t, x, p)
     elif fam == FAM_LISSAJOUS:
-        return lissajous_loop.error(x, p)
+        return lissajous_loop.error(t, x, p)
     elif fam == FAM_SO3:
-        return so3_loop.error(x, p)
+        return so3_loop.error(t, x, p)
     elif fam == FAM_TEST_OSC:
-        return ts.osc_error(x, p)
+        return ts.osc_error(t, x, p)
     elif fam == FAM_TEST_S2_FREE:
-        return ts.s2_free_error(x, p)
+        return ts.s2_free_error(t, x, p)
     elif fam == FAM_TEST_BLOWUP:
-        return ts.blowup_error(x, p)
+        return ts.blowup_error(t, x, p)
     return np.nan
+
+
+# --- rows: the batch API of the four kernels (one compiled loop over the rows of (K, d) arrays) ----------------------
+@nb.njit(cache=True)
+def field_rows(fam, T, X, p, DX, U):
+    """field at every row: T (K,), X (K, d) → DX (K, d), U (K, 3)."""
+    for k in range(X.shape[0]):
+        field(fam, T[k], X[k], p, DX[k], U[k])
+
+
+@nb.njit(cache=True)
+def project_rows(fam, X, p):
+    """project every row of X (K, d) in place."""
+    for k in range(X.shape[0]):
+        project(fam, X[k], p)
+
+
+@nb.njit(cache=True)
+def drift_rows(fam, X, p, out):
+    """drift of every row of X (K, d) → out (K,)."""
+    for k in range(X.shape[0]):
+        out[k] = drift(fam, X[k], p)
+
+
+@nb.njit(cache=True)
+def error_rows(fam, T, X, p, out):
+    """error at every row: T (K,), X (K, d) → out (K,)."""
+    for k in range(X.shape[0]):
+        out[k] = error(fam, T[k], X[k], p)

@@ -3,20 +3,19 @@
 
 State x, length 6:  x = (γ, γ̇)  (``families.lissajous.split``); the reference is analytic in t (no state).
 
-Parameter vector p, length 5 (build it with ``params``):
+Parameter vector p, length 4 (build it with ``params``):
 
-    p[0]  law code: 0 = agat exact, 1 = agat printed (Theorem 1, ``thm11``; E = eq. ``confige``, ψ = x)
+    p[0]  law code: 0 = agat exact, 1 = agat printed (Theorem 1, ``thm11``; E = eq. ``confige``, ψ = x), 2 = free
+          (u = 0: geodesic motion on L, for the physics tests)
     p[1]  K_p
     p[2]  F_diss (≤ 0)
     p[3]  reference code: 0 = psi1_of_sin_t (γ_r = ψ1(sin t)), 1 = psi1_of_t (γ_r = ψ1(t))
-    p[4]  t_ref: the time at which ``error(x, p)`` evaluates the reference (the contract's error has no t; the
-          caller sets p[4] = t before calling it, or calls ``error_at(t, x, p)``)
 
 Closed loop: γ̈ = a_N(γ, γ̇) + u (``geod1``/``geod2`` with a control), u from Theorem 1 with the exact derivatives
 (γ_r, γ̇_r, γ̈_r) of the analytic reference. A singular law writes u = (inf, inf, inf); an unknown law or reference
 code writes nan. ``project`` is Gauss-Newton onto L (tolerance 1e-14, at most 50 steps, as
 ``EmbeddedManifold.project_state``) followed by the tangential part of γ̇ there; ``drift`` is
-max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|); ``error`` is the shorter arc length along L between γ and γ_r(t_ref)
+max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|); ``error(t, x, p)`` is the shorter arc length along L between γ and γ_r(t)
 (grid search + Newton for the parameters, Gauss-Legendre arc length: ``lissajous.arc_distance``).
 """
 from __future__ import annotations
@@ -30,17 +29,17 @@ from . import agat
 from .error_maps import EM_LISSAJOUS
 
 DIM = 6
-N_PARAMS = 5
-P_LAW, P_KP, P_FDISS, P_REF, P_TREF = 0, 1, 2, 3, 4
-LAW_AGAT_EXACT, LAW_AGAT_PRINTED = 0, 1
+N_PARAMS = 4
+P_LAW, P_KP, P_FDISS, P_REF = 0, 1, 2, 3
+LAW_AGAT_EXACT, LAW_AGAT_PRINTED, LAW_FREE = 0, 1, 2
 REF_PSI1_OF_SIN_T, REF_PSI1_OF_T = 0, 1
 REFERENCES = ("psi1_of_sin_t", "psi1_of_t")
 _E_X = np.array([1.0, 0.0, 0.0])
 """∇ψ for ψ = x (``families.lissajous.NAVIGATION``)."""
 
 
-def params(variant: str | int = "exact", kp: float = 1.0, f_diss: float = 0.0, reference: str | int = "psi1_of_t",
-           t_ref: float = 0.0) -> np.ndarray:
+def params(variant: str | int = "exact", kp: float = 1.0, f_diss: float = 0.0, reference: str | int = "psi1_of_t"
+           ) -> np.ndarray:
     """p for the kernels of this module (layout in the module docstring); variant and reference by name or code."""
     law = variant if isinstance(variant, (int, np.integer)) else agat.variant_code(variant)
     if isinstance(reference, (int, np.integer)):
@@ -49,13 +48,7 @@ def params(variant: str | int = "exact", kp: float = 1.0, f_diss: float = 0.0, r
         ref = REFERENCES.index(reference)
     else:
         raise ValueError(f"reference kind {reference!r}: expected one of {REFERENCES}")
-    return np.array([float(law), float(kp), float(f_diss), float(ref), float(t_ref)], dtype=np.float64)
-
-
-def params_from_spec(spec) -> np.ndarray:
-    """p of a RunSpec of the Lissajous family (controller variant, the parsed gains ``spec.gains``, reference kind)."""
-    g = spec.gains
-    return params(spec.controller.variant, g.kp, g.f_diss, spec.experiment.reference)
+    return np.array([float(law), float(kp), float(f_diss), float(ref)], dtype=np.float64)
 
 
 @kernel
@@ -82,6 +75,13 @@ def reference_k(ref, t, qr, vr, ar):
 
 
 @kernel
+def reference_rows(ref, T, QR, VR, AR):
+    """``reference_k`` at every time of T (K,) → QR, VR, AR (K, 3): the batch API of the reference."""
+    for k in range(T.shape[0]):
+        reference_k(ref, T[k], QR[k], VR[k], AR[k])
+
+
+@kernel
 def field(t, x, p, dx, u):
     """dx = ẋ = (γ̇, a_N(γ, γ̇) + u) and u = Theorem 1's control at (t, x) (dx must not alias x)."""
     q, v = x[0:3], x[3:6]
@@ -91,6 +91,8 @@ def field(t, x, p, dx, u):
     law = int(p[0])
     if law == LAW_AGAT_EXACT or law == LAW_AGAT_PRINTED:
         agat.agat_u_k(law, p[1], p[2], MAN_LISSAJOUS, EM_LISSAJOUS, _E_X, q, v, qr, vr, ar, u)
+    elif law == LAW_FREE:
+        u[:] = 0.0
     else:
         u[:] = np.nan
     a = dx[3:6]
@@ -116,14 +118,8 @@ def drift(x, p):
 
 
 @kernel
-def error_at(t, x, p):
+def error(t, x, p):
     """Shorter arc length along L between γ and γ_r(t)."""
     r = np.empty((3, 3))
     reference_k(int(p[3]), t, r[0], r[1], r[2])
     return liss.arc_distance_k(x[0:3], r[0])
-
-
-@kernel
-def error(x, p):
-    """Shorter arc length along L between γ and γ_r(p[4]) (see p[4] in the module docstring)."""
-    return error_at(p[4], x, p)

@@ -54,12 +54,6 @@ def params(law: str | int = "agat", variant: str = "exact", kp: float = 1.0, f_d
     return np.array([float(code), float(kp), float(f_diss), *u_ref], dtype=np.float64)
 
 
-def params_from_spec(spec) -> np.ndarray:
-    """p of a RunSpec of the S² family (controller law/variant, the parsed gains ``spec.gains``, experiment.reference.u)."""
-    c, g = spec.controller, spec.gains
-    return params(c.law, c.variant, g.kp, g.f_diss, spec.experiment.ref_u)
-
-
 @kernel
 def reference_acceleration_k(qr, vr, u_ref, out):
     """out = γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref (``families.s2.reference_acceleration``)."""
@@ -105,6 +99,6 @@ def drift(x, p):
 
 
 @kernel
-def error(x, p):
+def error(t, x, p):
     """Great-circle angle between γ and γ_r, in [0, π]."""
     return sphere.great_circle_angle_k(x[0:3], x[6:9])

@@ -130,6 +130,6 @@ def drift(x, p):
 
 
 @jit
-def error(x, p):
+def error(t, x, p):
     """Tracking error: the rotation angle of R_rᵀR, in [0, π]."""
     return so3.rotation_angle_k(so3.matTmul3(load9(x, 12), load9(x, 0)))

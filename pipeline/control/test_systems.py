@@ -52,7 +52,7 @@ def osc_drift(x, p):
 
 
 @nb.njit(cache=True)
-def osc_error(x, p):
+def osc_error(t, x, p):
     return abs(x[0])
 
 
@@ -84,7 +84,7 @@ def s2_free_drift(x, p):
 
 
 @nb.njit(cache=True)
-def s2_free_error(x, p):
+def s2_free_error(t, x, p):
     c0 = x[1] * p[2] - x[2] * p[1]
     c1 = x[2] * p[0] - x[0] * p[2]
     c2 = x[0] * p[1] - x[1] * p[0]
@@ -111,5 +111,5 @@ def blowup_drift(x, p):
 
 
 @nb.njit(cache=True)
-def blowup_error(x, p):
+def blowup_error(t, x, p):
     return abs(x[0])

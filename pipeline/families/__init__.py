@@ -4,8 +4,8 @@ May import: ``pipeline.sim``, ``pipeline.control``, ``pipeline.geometry``, ``pip
 ``pipeline.plots``), no files, no Hydra.
 
 Every family module implements the ``Family`` protocol in full (``tests/families/test_protocol.py`` checks it):
-``LAWS``, ``parse_experiment``, ``parse_inertia``, ``parse_gains``, ``initial_state``, ``vector_field``, ``build``,
-``observables``, ``batch_system``, ``basin_initial_states``. ``run(spec)`` simulates one spec in memory (the single
+``LAWS``, ``parse_experiment``, ``parse_inertia``, ``parse_gains``, ``initial_state``, ``params``, ``build``,
+``vector_field``, ``observables``, ``basin_initial_states``. ``run(spec)`` simulates one spec in memory (the single
 "run this spec" helper of the simulate stage and the tests).
 """
 from __future__ import annotations
@@ -17,8 +17,7 @@ from typing import Any, Callable, Mapping, Protocol, runtime_checkable
 import numpy as np
 
 from ..control.agat import VARIANTS
-from ..sim.batch import BatchSystem
-from ..sim.integrate import ClosedLoop, SimResult, simulate
+from ..sim.integrate import CompiledLoop, SimResult, simulate
 from ..spec import ControllerSpec, RunSpec
 from . import lissajous, s2, so3
 
@@ -41,17 +40,17 @@ class Family(Protocol):
     def initial_state(self, spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
         """(x0, corrections) under ``initial_state_policy``."""
 
-    def vector_field(self, spec: RunSpec) -> Callable:
-        """(t, x) ↦ (ẋ, u), broadcasting over a leading batch axis: the one copy of the closed-loop math."""
+    def params(self, spec: RunSpec) -> np.ndarray:
+        """The parameter vector p of the family's closed-loop kernels (``pipeline.control.<family>_loop``)."""
 
-    def build(self, spec: RunSpec) -> ClosedLoop:
-        """The closed loop as the single-run integrator sees it."""
+    def build(self, spec: RunSpec) -> CompiledLoop:
+        """The closed loop as the compiled integrators (single run and batch) see it: family code, p, dimension."""
+
+    def vector_field(self, spec: RunSpec) -> Callable:
+        """(t, x) ↦ (ẋ, u) on the batch API's shapes: the family's closed-loop kernel (the one copy of the math)."""
 
     def observables(self, spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drift: np.ndarray) -> dict:
         """Columns of trajectory.parquet: always ``t``, ``error``, ``u_norm``, ``drift``, ``lyapunov`` + the family's."""
-
-    def batch_system(self, spec: RunSpec) -> BatchSystem:
-        """The same closed loop for the batch integrator."""
 
     def basin_initial_states(self, spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
         """(x0 ``(n, d)``, descriptive columns) sampled for a basin study."""
@@ -69,7 +68,7 @@ class Run:
     spec: RunSpec
     corrections: list
     warnings: tuple[str, ...]
-    loop: ClosedLoop
+    loop: CompiledLoop
     result: SimResult
     u: np.ndarray
     columns: dict

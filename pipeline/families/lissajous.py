@@ -26,8 +26,8 @@ from ..control.error_maps import LISSAJOUS_ERROR_MAP
 from ..control.navigation import LinearNavigation
 from ..geometry import lissajous as liss, sphere
 from ..geometry.linalg import dot
-from ..sim.batch import BatchSystem
-from ..sim.integrate import ClosedLoop
+from ..control import closed_loop, lissajous_loop
+from ..sim.integrate import CompiledLoop
 from ..sim.sampling import lissajous_initial_states
 from ..spec import ConfigError, ControllerSpec, RunSpec, choice, scalar_gain, vector
 from .common import STRICT_TOL, apply_policy, vector_columns
@@ -38,7 +38,7 @@ ERROR_MAP = LISSAJOUS_ERROR_MAP
 NAVIGATION = LinearNavigation((1.0, 0.0, 0.0))
 """ψ(x, y, z) = x: minimum (−1, 0, 0), maximum (1, 0, 0) on L (section "Navigation function")."""
 
-REFERENCES = ("psi1_of_sin_t", "psi1_of_t")
+REFERENCES = lissajous_loop.REFERENCES  # ("psi1_of_sin_t", "psi1_of_t"), the kernels' reference codes 0, 1
 
 
 @dataclass(frozen=True)
@@ -66,36 +66,24 @@ def parse_experiment(node: Mapping) -> LissajousExperiment:
 
 # ------------------------------------------------------------------------------------------------ reference --
 def reference(kind: str, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(γ_r, γ̇_r, γ̈_r) at time(s) t, each ``(..., 3)``, exact derivatives.
+    """(γ_r, γ̇_r, γ̈_r) at time(s) t, each ``(..., 3)``, exact derivatives (the kernel ``lissajous_loop.reference_k``).
 
     ``psi1_of_sin_t``: γ_r = ψ1(sin t), γ̇_r = ψ1'(sin t) cos t, γ̈_r = ψ1''(sin t) cos² t − ψ1'(sin t) sin t.
     ``psi1_of_t``:     γ_r = ψ1(t),     γ̇_r = ψ1'(t),           γ̈_r = ψ1''(t).
     """
+    if kind not in REFERENCES:
+        raise ValueError(f"reference kind {kind!r}: expected one of {REFERENCES}")
     t = np.asarray(t, dtype=float)
-    if kind == "psi1_of_sin_t":
-        s, c = np.sin(t)[..., None], np.cos(t)[..., None]
-        p = np.sin(t)
-        return liss.psi1(p), liss.dpsi1(p) * c, liss.ddpsi1(p) * c * c - liss.dpsi1(p) * s
-    if kind == "psi1_of_t":
-        return liss.psi1(t), liss.dpsi1(t), liss.ddpsi1(t)
-    raise ValueError(f"reference kind {kind!r}: expected one of {REFERENCES}")
+    T = np.ascontiguousarray(t.reshape(-1))
+    out = [np.empty((T.size, 3)) for _ in range(3)]
+    lissajous_loop.reference_rows(REFERENCES.index(kind), T, *out)
+    return tuple(a.reshape(t.shape + (3,)) for a in out)
 
 
 # ---------------------------------------------------------------------------------------------------- state --
 def split(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """x ``(..., 6)`` → (γ, γ̇), each ``(..., 3)``."""
     return x[..., 0:3], x[..., 3:6]
-
-
-def project(x: np.ndarray) -> np.ndarray:
-    """Nearest state of TL by Gauss-Newton (for the integrator's small drift), shape ``(..., 6)``."""
-    q, v = MANIFOLD.project_state(*split(np.asarray(x, dtype=float)))
-    return np.concatenate([q, v], axis=-1)
-
-
-def drift(x: np.ndarray) -> np.ndarray:
-    """max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|), shape ``(...)``."""
-    return np.maximum(*MANIFOLD.drift(*split(np.asarray(x))))
 
 
 def initial_state(spec: RunSpec) -> tuple[np.ndarray, list[dict]]:
@@ -141,33 +129,22 @@ def law(spec: RunSpec) -> Agat:
     return Agat(MANIFOLD, ERROR_MAP, NAVIGATION, spec.gains, spec.controller.variant)
 
 
+def params(spec: RunSpec) -> np.ndarray:
+    """The closed-loop kernels' parameter vector p (layout: ``pipeline.control.lissajous_loop``) of the spec."""
+    g = spec.gains
+    return lissajous_loop.params(spec.controller.variant, g.kp, g.f_diss, spec.experiment.reference)
+
+
+def build(spec: RunSpec) -> CompiledLoop:
+    """The closed loop (``geod1``/``geod2`` with Theorem 1's control) as the compiled integrators see it:
+    ``lissajous_loop``'s kernels (the reference is analytic in t)."""
+    return CompiledLoop(closed_loop.FAM_LISSAJOUS, params(spec), lissajous_loop.DIM)
+
+
 def vector_field(spec: RunSpec):
-    """(t, x) ↦ (ẋ, u) with x ``(..., 6)`` and t a number or ``(...)``: the one closed-loop vector field of the
-    single-run and batch paths (the reference is analytic in t)."""
-    kind = spec.experiment.reference
-    control = law(spec)
-
-    def field(t, x):
-        q, v = split(np.asarray(x))
-        qr, vr, ar = reference(kind, t)
-        u = control(q, v, qr, vr, ar)
-        return np.concatenate([v, MANIFOLD.constraint_acceleration(q, v) + u], axis=-1), u
-
-    return field
-
-
-def build(spec: RunSpec) -> ClosedLoop:
-    field = vector_field(spec)
-    return ClosedLoop(rhs=lambda t, x: field(t, x)[0], control=lambda t, x: field(t, x)[1], project=project,
-                      drift=drift)
-
-
-def batch_system(spec: RunSpec) -> BatchSystem:
-    """The same closed loop for ``pipeline.sim.batch``: states ``(N, 6)``, projected onto TL after each step."""
-    kind = spec.experiment.reference
-    field = vector_field(spec)
-    return BatchSystem(vector_field=field, project=project,
-                       error=lambda t, x: tracking_error(split(x)[0], reference(kind, t)[0]), dim=6)
+    """(t, x) ↦ (ẋ, u) with x ``(..., 6)`` and t a number or ``(...)``: the closed-loop kernel
+    ``lissajous_loop.field`` on the batch API's shapes."""
+    return build(spec).field
 
 
 def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:

@@ -20,8 +20,8 @@ from ..control.bullo_murray_s2 import BulloMurrayS2
 from ..control.error_maps import S2_ERROR_MAP
 from ..control.navigation import HEIGHT_Z
 from ..geometry import sphere
-from ..sim.batch import BatchSystem
-from ..sim.integrate import ClosedLoop
+from ..control import closed_loop, s2_loop
+from ..sim.integrate import CompiledLoop
 from ..sim.sampling import s2_initial_states
 from ..spec import ConfigError, ControllerSpec, RunSpec, scalar_gain, vector
 from .common import apply_policy, vector_columns
@@ -58,19 +58,6 @@ def parse_experiment(node: Mapping) -> S2Experiment:
 def split(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """x ``(..., 12)`` → (γ, γ̇, γ_r, γ̇_r), each ``(..., 3)``."""
     return x[..., 0:3], x[..., 3:6], x[..., 6:9], x[..., 9:12]
-
-
-def project(x: np.ndarray) -> np.ndarray:
-    q, v, qr, vr = split(np.asarray(x, dtype=float))
-    q, v = MANIFOLD.project_state(q, v)
-    qr, vr = MANIFOLD.project_state(qr, vr)
-    return np.concatenate([q, v, qr, vr], axis=-1)
-
-
-def drift(x: np.ndarray) -> np.ndarray:
-    """max(| |γ| − 1 |, |⟨γ, γ̇⟩|) over system and reference, shape ``(...)``."""
-    q, v, qr, vr = split(np.asarray(x))
-    return np.max(np.stack([*MANIFOLD.drift(q, v), *MANIFOLD.drift(qr, vr)]), axis=0)
 
 
 def _state_on_sphere(policy: str, prefix: str, q0, v0) -> tuple[np.ndarray, np.ndarray, list]:
@@ -115,43 +102,20 @@ def law(spec: RunSpec):
     return Agat(MANIFOLD, ERROR_MAP, NAVIGATION, spec.gains, spec.controller.variant)
 
 
-def control_law(spec: RunSpec):
-    """u(x) for the spec's law, broadcasting over leading axes of x ``(..., 12)`` → ``(..., 3)``."""
-    u_ref = np.asarray(spec.experiment.ref_u, dtype=float)
-    control = law(spec)
+def params(spec: RunSpec) -> np.ndarray:
+    """The closed-loop kernels' parameter vector p (layout: ``pipeline.control.s2_loop``) of the spec."""
+    c, g = spec.controller, spec.gains
+    return s2_loop.params(c.law, c.variant, g.kp, g.f_diss, spec.experiment.ref_u)
 
-    def u_of(x):
-        q, v, qr, vr = split(x)
-        ar = reference_acceleration(qr, vr, u_ref)
-        return control(q, v, qr, vr, ar), ar
 
-    return u_of
+def build(spec: RunSpec) -> CompiledLoop:
+    """The closed loop (eq. ``130`` with the spec's law) as the compiled integrators see it: ``s2_loop``'s kernels."""
+    return CompiledLoop(closed_loop.FAM_S2, params(spec), s2_loop.DIM)
 
 
 def vector_field(spec: RunSpec):
-    """(t, x) ↦ (ẋ, u) with x ``(..., 12)``: the one closed-loop vector field used by the single-run and batch paths."""
-    u_of = control_law(spec)
-
-    def field(t, x):
-        q, v, qr, vr = split(np.asarray(x))
-        u, ar = u_of(x)
-        a = MANIFOLD.constraint_acceleration(q, v) + u
-        return np.concatenate([v, a, vr, ar], axis=-1), u
-
-    return field
-
-
-def build(spec: RunSpec) -> ClosedLoop:
-    u_of = control_law(spec)
-    field = vector_field(spec)
-    return ClosedLoop(rhs=lambda t, x: field(t, x)[0], control=lambda t, x: u_of(np.asarray(x))[0],
-                      project=project, drift=drift)
-
-
-def batch_system(spec: RunSpec) -> BatchSystem:
-    """The same closed loop for ``pipeline.sim.batch``: states ``(N, 12)``, projection onto TS² × TS² after each step."""
-    return BatchSystem(vector_field=vector_field(spec), project=project,
-                       error=lambda t, x: tracking_error(x[..., 0:3], x[..., 6:9]), dim=12)
+    """(t, x) ↦ (ẋ, u) with x ``(..., 12)``: the closed-loop kernel ``s2_loop.field`` on the batch API's shapes."""
+    return build(spec).field
 
 
 def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:

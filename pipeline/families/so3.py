@@ -5,7 +5,7 @@ State layout, shape ``(..., 24)``: x = (R row-major 9, Ω 3, R_r row-major 9, v_
 System     (``dynliegrp``): Ṙ = RΩ̂, Ω̇ = 𝕀⁻¹((𝕀Ω) × Ω) + u, u = 𝕀⁻¹τ from ``thm2eqn`` (law ``agat_lie``) or ``132``
            (law ``bullo_murray``).
 Reference: Ṙ_r = R_r v̂_r, v̇_r = 𝕀_d⁻¹((𝕀_d v_r) × v_r).
-Rotations are re-orthogonalised (nearest rotation, SVD) after every accepted step by ``project``.
+Rotations are re-orthogonalised (nearest rotation) after every accepted step (``so3_loop.project``).
 """
 from __future__ import annotations
 
@@ -19,9 +19,8 @@ from ..control import agat_lie, bullo_murray
 from ..control.agat_lie import AgatLie, LieGains
 from ..control.bullo_murray import BulloMurray
 from ..geometry import so3
-from ..geometry.rigid_body import angular_acceleration
-from ..sim.batch import BatchSystem
-from ..sim.integrate import ClosedLoop
+from ..control import closed_loop, so3_loop
+from ..sim.integrate import CompiledLoop
 from ..sim.sampling import so3_initial_states
 from ..spec import ConfigError, ControllerSpec, RunSpec, matrix, vector
 from .common import apply_policy, vector_columns
@@ -106,18 +105,6 @@ def join(R, omega, R_ref, v_ref) -> np.ndarray:
     return np.concatenate([np.reshape(R, lead + (9,)), omega, np.reshape(R_ref, lead + (9,)), v_ref], axis=-1)
 
 
-def project(x: np.ndarray) -> np.ndarray:
-    """Both attitudes replaced by their nearest rotations (SVD polar factor); velocities unchanged."""
-    R, w, Rr, vr = split(np.asarray(x, dtype=float))
-    return join(so3.nearest_rotation(R), w, so3.nearest_rotation(Rr), vr)
-
-
-def drift(x: np.ndarray) -> np.ndarray:
-    """max(‖RᵀR − I‖_F, ‖R_rᵀR_r − I‖_F), shape ``(...)``."""
-    R, _, Rr, _ = split(np.asarray(x))
-    return np.maximum(so3.orthogonality_defect(R), so3.orthogonality_defect(Rr))
-
-
 def _rotation(policy: str, key: str, R0) -> tuple[np.ndarray, list]:
     A = np.asarray(R0, dtype=float)
     det = float(np.linalg.det(A))
@@ -156,32 +143,21 @@ def law(spec: RunSpec):
     return LAW_CLASSES[spec.controller.law](spec.gains, spec.inertia.array)
 
 
+def params(spec: RunSpec) -> np.ndarray:
+    """The closed-loop kernels' parameter vector p (layout: ``pipeline.control.so3_loop``) of the spec."""
+    g = spec.gains
+    return so3_loop.params(spec.controller.law, g.kp, g.P, g.f_diss, spec.inertia.array, spec.experiment.ref_inertia)
+
+
+def build(spec: RunSpec) -> CompiledLoop:
+    """The closed loop (``dynliegrp`` with the spec's law, the free reference body) as the compiled integrators see
+    it: ``so3_loop``'s kernels; both attitudes re-orthogonalised (nearest rotation) after every accepted step."""
+    return CompiledLoop(closed_loop.FAM_SO3, params(spec), 24)
+
+
 def vector_field(spec: RunSpec):
-    """(t, x) ↦ (ẋ, u) with x ``(..., 24)``: the one closed-loop vector field of the single-run and batch paths."""
-    I = spec.inertia.array
-    Id = np.asarray(spec.experiment.ref_inertia)
-    control = law(spec)
-
-    def field(t, x):
-        R, w, Rr, vr = split(np.asarray(x))
-        dvr = angular_acceleration(Id, vr)
-        u = control(R, w, Rr, vr, dvr)
-        return join(R @ so3.hat(w), angular_acceleration(I, w, u), Rr @ so3.hat(vr), dvr), u
-
-    return field
-
-
-def build(spec: RunSpec) -> ClosedLoop:
-    field = vector_field(spec)
-    return ClosedLoop(rhs=lambda t, x: field(t, x)[0], control=lambda t, x: field(t, x)[1], project=project,
-                      drift=drift)
-
-
-def batch_system(spec: RunSpec) -> BatchSystem:
-    """The same closed loop for ``pipeline.sim.batch``: states ``(N, 24)``, both attitudes re-orthogonalised (nearest
-    rotation) after every accepted step — the projection the single-run path uses."""
-    return BatchSystem(vector_field=vector_field(spec), project=project,
-                       error=lambda t, x: tracking_error(*split(x)[0::2]), dim=24)
+    """(t, x) ↦ (ẋ, u) with x ``(..., 24)``: the closed-loop kernel ``so3_loop.field`` on the batch API's shapes."""
+    return build(spec).field
 
 
 def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:

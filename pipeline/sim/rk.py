@@ -8,7 +8,7 @@ E3/E5, P or D, A_EXTRA, C_EXTRA) and passed to the kernels as arrays; the step-s
 (``RungeKutta._step_impl``: error norm, SAFETY, MIN_FACTOR, MAX_FACTOR, max_step, min_step = 10·spacing(t)) and so
 is the initial step (``common.select_initial_step``), so the accepted-step sequence is scipy's up to rounding.
 
-Per accepted step, in this order (the semantics of the scipy stepping loop ``pipeline.sim.integrate._stepped``):
+Per accepted step, in this order (the semantics of scipy's stepping loop as the single-run path used it before the compiled core):
 
 1. cap: u at the step end (t_new, y_new) — the last stage, before projection. If |u| ≥ u_max or u is non-finite,
    the crossing of |u| = u_max is located on the step's dense output by Brent's method (scipy's brentq, xtol 1e-12,
@@ -36,19 +36,14 @@ before projection, [STAT_REASON] a ``REASON_*`` code.
 from __future__ import annotations
 
 import math
-import sys
-import time
 import warnings
-from dataclasses import dataclass, field as dc_field
-from typing import Callable, Optional
+from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.integrate._ivp import rk as _scipy_rk
 
 from ..control import closed_loop as cl
-from ..spec import SolverSpec
 
 # --- codes ---------------------------------------------------------------------------------------------------------
 OK, BREAKDOWN, SOLVER_FAILED, STEP_LIMITED = 0, 1, 2, 3
@@ -426,7 +421,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         stats[STAT_NFEV] += 1
         un = _unorm(u)
         if track:
-            _record(summ, t, cl.error(fam, y, p), un, tol, steps)
+            _record(summ, t, cl.error(fam, t, y, p), un, tol, steps)
         if not (un < u_max):
             status, reason, t_end = BREAKDOWN, REASON_CAP0, t
     h_abs = 0.0
@@ -535,7 +530,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         cl.field(fam, t, y, p, K[0], dxtmp)  # FSAL refresh at the projected state (its u is not needed)
         stats[STAT_NFEV] += 1
         if track:
-            _record(summ, t, cl.error(fam, y, p), un, tol, steps)
+            _record(summ, t, cl.error(fam, t, y, p), un, tol, steps)
         if t >= t_bound:
             break
         if max_steps > 0 and steps >= max_steps:
@@ -645,266 +640,3 @@ def _validated(rtol, atol, max_step) -> tuple[float, float]:
     if not max_step > 0:
         raise ValueError("`max_step` must be positive.")
     return rtol, max_step
-
-
-@dataclass(frozen=True)
-class CompiledLoop:
-    """A closed loop as the compiled integrator sees it: family code (``closed_loop.FAM_*``), its parameter vector
-    ``p`` (n_p,) — for ``simulate_batch`` also (N, n_p), one row per initial state —, and the state dimension."""
-
-    fam: int
-    p: np.ndarray
-    dim: int
-
-
-@dataclass
-class SimResult:
-    t: np.ndarray  # (K,) output grid up to t_end
-    x: np.ndarray  # (K, n) states on the grid, projected onto the manifold
-    drift: np.ndarray  # (K,) distance of the solver's (dense-output) state from the manifold before projection
-    status: str  # ok | breakdown | solver_failed | step_limited
-    t_end: float
-    reason: str = ""
-    stats: dict = dc_field(default_factory=dict)
-
-
-def output_grid(horizon: float, dt: float) -> np.ndarray:
-    """t_k = k·dt, k = 0..round(horizon/dt) (the last point is the horizon itself)."""
-    n = int(round(horizon / dt))
-    return np.arange(n + 1) * dt if abs(n * dt - horizon) < 1e-9 * max(1.0, horizon) else np.append(
-        np.arange(int(np.floor(horizon / dt)) + 1) * dt, horizon
-    )
-
-
-def _breakdown_reason(u_max: float, t: float) -> str:
-    return f"|u| reached controller.u_max = {u_max:g} at t = {t:.6g} s"
-
-
-def _reason(code: int, u_max: float, t_end: float, max_steps: int) -> str:
-    if code == REASON_CAP0:
-        return "|u(0)| ≥ controller.u_max"
-    if code == REASON_NONFINITE0:
-        return "initial state is non-finite"
-    if code == REASON_CAP:
-        return _breakdown_reason(u_max, t_end)
-    if code == REASON_NONFINITE:
-        return "state became non-finite"
-    if code == REASON_TOO_SMALL:
-        return f"Required step size is less than spacing between numbers (t = {t_end:.6g} s)."
-    if code == REASON_MAX_STEPS:
-        return f"step budget of {max_steps} accepted steps used up at t = {t_end:.6g} s"
-    return ""
-
-
-def simulate(loop: CompiledLoop, x0: np.ndarray, horizon: float, output_dt: float, solver: SolverSpec,
-             u_max: float, progress: bool = False, label: str = "") -> SimResult:
-    """Integrate ``loop`` from x0 over [0, horizon]; states on the output grid (pipeline.sim.integrate.simulate's
-    contract). ``solver``: method, rtol, atol, max_step (and reproject_every for the chunked methods; max_steps
-    optional, 0/None = none). DOP853/RK45/RK23 run compiled; Radau/BDF/LSODA through scipy's solve_ivp in chunks of
-    ``solver.reproject_every`` seconds with a projection between chunks (rhs = a Python wrapper of the field kernel).
-    """
-    started = time.perf_counter()
-    grid = output_grid(horizon, output_dt)
-    if solver.method in COMPILED_METHODS:
-        max_steps = int(getattr(solver, "max_steps", 0) or 0)
-        x_out = np.empty((grid.size, loop.dim))
-        drift_out = np.empty(grid.size)
-        st = np.zeros(N_STATS)
-        status, t_end, n = integrate(loop.fam, loop.p, x0, grid, solver.method, solver.rtol, solver.atol,
-                                     solver.max_step, u_max, max_steps, x_out, drift_out, st)
-        stats = {"nfev": int(st[STAT_NFEV]), "njev": 0, "nlu": 0, "steps": int(st[STAT_STEPS]),
-                 "rejected": int(st[STAT_REJECTED]), "projection": "every step",
-                 "step_drift_max": float(st[STAT_DRIFT_MAX])}
-        res = SimResult(grid[:n].copy(), x_out[:n], drift_out[:n], STATUS_NAMES[status], t_end,
-                        _reason(int(st[STAT_REASON]), u_max, t_end, max_steps), stats)
-    else:
-        res = _chunked(loop, x0, grid, solver, u_max)
-    res.stats["wall_s"] = round(time.perf_counter() - started, 3)
-    if progress:
-        print(f"[{label}] {res.status} at t = {res.t_end:.6g} / {horizon:g} s ({res.stats['wall_s']:.3f} s wall)",
-              file=sys.stderr)
-    return res
-
-
-class _PyLoop:
-    """Python wrappers of the dispatch kernels for scipy's implicit methods (rows of (K, d) arrays for project/drift)."""
-
-    def __init__(self, loop: CompiledLoop):
-        self.fam, self.p, self.dim = int(loop.fam), np.ascontiguousarray(loop.p, dtype=np.float64), loop.dim
-        self._u = np.empty(3)
-
-    def rhs(self, t, x):
-        dx = np.empty(self.dim)
-        cl.field(self.fam, float(t), np.ascontiguousarray(x, dtype=np.float64), self.p, dx, self._u)
-        return dx
-
-    def unorm(self, t, x):
-        dx = np.empty(self.dim)
-        u = np.empty(3)
-        cl.field(self.fam, float(t), np.ascontiguousarray(x, dtype=np.float64), self.p, dx, u)
-        n = float(np.linalg.norm(u))
-        return n if np.isfinite(n) else np.inf
-
-    def project(self, x):
-        x = np.array(x, dtype=np.float64, ndmin=2, order="C")
-        for row in x:
-            cl.project(self.fam, row, self.p)
-        return x
-
-    def drift(self, x):
-        x = np.array(x, dtype=np.float64, ndmin=2, order="C")
-        return np.array([cl.drift(self.fam, row, self.p) for row in x])
-
-
-def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
-    """scipy solve_ivp in chunks of ``solver.reproject_every`` s, projected between chunks, the cap as a terminal
-    event (pipeline.sim.integrate._chunked)."""
-    pl = _PyLoop(loop)
-    x = pl.project(np.asarray(x0, dtype=float))[0]
-    if not np.all(np.isfinite(x)):
-        return SimResult(grid[:1], x[None, :], np.zeros(1), "breakdown", 0.0, "initial state is non-finite",
-                         {"nfev": 0})
-    if pl.unorm(0.0, x) >= u_max:
-        return SimResult(grid[:1], x[None, :], np.zeros(1), "breakdown", 0.0, "|u(0)| ≥ controller.u_max",
-                         {"nfev": 1})
-    per_chunk = max(1, int(round(solver.reproject_every / (grid[1] - grid[0])))) if len(grid) > 1 else 1
-    bounds = list(range(0, len(grid) - 1, per_chunk)) + [len(grid) - 1]
-
-    def cap(t, y):
-        return u_max - pl.unorm(t, y)
-
-    cap.terminal = True
-    cap.direction = -1
-    ts, xs, drifts = [grid[:1]], [x[None, :]], [np.zeros(1)]
-    stats = {"nfev": 0, "njev": 0, "nlu": 0, "chunks": 0, "projection": f"every {solver.reproject_every:g} s",
-             "step_drift_max": 0.0}
-    status, reason, t_end = "ok", "", float(grid[-1])
-    for i0, i1 in zip(bounds[:-1], bounds[1:]):
-        sol = solve_ivp(pl.rhs, (grid[i0], grid[i1]), x, method=solver.method, t_eval=grid[i0 + 1: i1 + 1],
-                        rtol=solver.rtol, atol=solver.atol, events=cap, max_step=solver.max_step)
-        for key in ("nfev", "njev", "nlu"):
-            stats[key] += int(getattr(sol, key))
-        stats["chunks"] += 1
-        if sol.y.shape[1]:
-            ts.append(sol.t)
-            xs.append(pl.project(sol.y.T))
-            drifts.append(pl.drift(sol.y.T))
-        if sol.status == -1:
-            status, reason = "solver_failed", str(sol.message)
-            t_end = float(sol.t[-1]) if sol.t.size else float(grid[i0])
-            break
-        if sol.status == 1:
-            t_end = float(sol.t_events[0][0])
-            status, reason = "breakdown", _breakdown_reason(u_max, t_end)
-            break
-        if not np.all(np.isfinite(sol.y[:, -1])):
-            status, reason, t_end = "breakdown", "state became non-finite", float(grid[i1])
-            break
-        stats["step_drift_max"] = max(stats["step_drift_max"], float(pl.drift(sol.y[:, -1])[0]))
-        x = pl.project(sol.y[:, -1])[0]
-    t_all, x_all, d_all = np.concatenate(ts), np.concatenate(xs), np.concatenate(drifts)
-    keep = t_all <= t_end + 1e-12
-    return SimResult(t_all[keep], x_all[keep], d_all[keep], status, t_end, reason, stats)
-
-
-# --- batch ---------------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class BatchSettings:
-    """Settings of ``simulate_batch`` (the fields of pipeline.sim.batch.BatchSettings that apply, plus the method's).
-
-    horizon T; u_max the control cap; tol the convergence threshold of the tracking error; method DOP853 | RK45 |
-    RK23 (pipeline.sim.batch's "dopri5" is accepted as RK45); rtol/atol/max_step as for single runs; h_min: a step below
-    it → the state is a breakdown (solver_failed; the law is singular there); max_steps: accepted-step budget per
-    state (None/0 = none; exhausted → step_limited, counted not_converged); chunk: states per compiled call (a
-    progress callback runs between calls); threads: numba threads (None = numba's default)."""
-
-    horizon: float
-    u_max: float = 1e6
-    tol: float = 1e-3
-    method: str = "DOP853"
-    rtol: float = 1e-9
-    atol: float = 1e-11
-    max_step: float = np.inf
-    h_min: float = 0.0
-    max_steps: Optional[int] = None
-    chunk: int = 512
-    threads: Optional[int] = None
-
-
-def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Callable[[int], None]] = None,
-                   fam: Optional[int] = None) -> dict[str, np.ndarray]:
-    """Integrate every row of x0 (N, d) over [0, settings.horizon]; returns per-state summaries, arrays (N,) with the
-    keys of pipeline.sim.batch.simulate_batch (outcome int8 codes of ``OUTCOMES``, t_end, t_breakdown, final_error,
-    min_error, peak_u, t_first_below, t_settle, steps int32, step_limited bool) plus status (int8 status codes),
-    nfev, rejected, step_drift_max.
-
-    ``loop_or_P``: a CompiledLoop (its p (n_p,) shared by all states, or (N, n_p) per state), or a parameter array
-    (N, n_p) with ``fam`` given. ``settings``: a BatchSettings (pipeline.sim.batch.BatchSettings is accepted too).
-    Rules (pipeline.sim.batch): summaries at the accepted step times (t = 0 included) on the projected state; breakdown
-    when |u| ≥ u_max or u non-finite at a step end (t_breakdown = the crossing located on the dense output; the error
-    summaries are not updated past it, peak_u takes the step-end |u|), or the state turns non-finite, or the step
-    size collapses; converged iff T is reached and the error is < tol from t_settle on at every step time up to T.
-    ``progress(n)`` is called with the number of states finished after each chunk.
-    """
-    if isinstance(loop_or_P, CompiledLoop):
-        fam, P = loop_or_P.fam, np.asarray(loop_or_P.p, dtype=np.float64)
-    else:
-        if fam is None:
-            raise ValueError("simulate_batch: a parameter array needs fam=")
-        P = np.asarray(loop_or_P, dtype=np.float64)
-    x0 = np.ascontiguousarray(x0, dtype=np.float64)
-    if x0.ndim != 2:
-        raise ValueError(f"x0 has shape {x0.shape}; expected (N, d)")
-    if isinstance(loop_or_P, CompiledLoop) and x0.shape[1] != loop_or_P.dim:
-        raise ValueError(f"x0 has shape {x0.shape}; expected (N, {loop_or_P.dim})")
-    N = x0.shape[0]
-    P = np.ascontiguousarray(np.broadcast_to(P, (N, P.shape[-1])) if P.ndim == 1 else P)
-    if P.shape[0] != N:
-        raise ValueError(f"parameters have shape {P.shape}; expected (N={N}, n_p)")
-    method = getattr(settings, "method", "DOP853")
-    method = {"dopri5": "RK45", "rk4": None}.get(method, method)
-    if method is None:
-        raise ValueError("simulate_batch: the fixed-step rk4 method is not compiled; use DOP853 or RK45")
-    tb = _method(method)
-    max_steps = int(getattr(settings, "max_steps", None) or 0)
-    chunk = int(getattr(settings, "chunk", 512) or 512)
-    chunk = min(chunk, 4096)
-    threads = getattr(settings, "threads", None)
-    summ = np.empty((N, N_SUMMARY))
-    rtol, max_step = _validated(settings.rtol, settings.atol, getattr(settings, "max_step", np.inf))
-    args = (tb.arrays, tb.kind, tb.err_exp, _CONTROL, rtol, float(settings.atol), max_step,
-            float(getattr(settings, "h_min", 0.0) or 0.0), float(settings.u_max), max_steps, float(settings.tol))
-    old_threads = nb.get_num_threads()
-    old_chunksize = nb.get_parallel_chunksize()
-    try:
-        if threads is not None:
-            nb.set_num_threads(max(1, min(int(threads), nb.config.NUMBA_NUM_THREADS)))
-        nb.set_parallel_chunksize(4)  # dynamic hand-out: a few stiff states must not stall one thread
-        for start in range(0, N, chunk):
-            stop = min(N, start + chunk)
-            _batch_kernel(int(fam), P[start:stop], x0[start:stop], float(settings.horizon), *args, summ[start:stop])
-            if progress is not None:
-                progress(stop - start)
-    finally:
-        nb.set_parallel_chunksize(old_chunksize)
-        nb.set_num_threads(old_threads)
-    return {
-        "outcome": summ[:, S_OUTCOME].astype(np.int8),
-        "t_end": summ[:, S_T_END].copy(),
-        "t_breakdown": summ[:, S_T_BREAKDOWN].copy(),
-        "final_error": summ[:, S_FINAL_ERROR].copy(),
-        "min_error": summ[:, S_MIN_ERROR].copy(),
-        "peak_u": summ[:, S_PEAK_U].copy(),
-        "t_first_below": summ[:, S_T_FIRST_BELOW].copy(),
-        "t_settle": summ[:, S_T_SETTLE].copy(),
-        "steps": summ[:, S_STEPS].astype(np.int32),
-        "step_limited": summ[:, S_STEP_LIMITED].astype(bool),
-        "status": summ[:, S_STATUS].astype(np.int8),
-        "nfev": summ[:, S_NFEV].astype(np.int64),
-        "rejected": summ[:, S_REJECTED].astype(np.int64),
-        "step_drift_max": summ[:, S_DRIFT_MAX].copy(),
-    }
-
-
-def outcome_names(codes: np.ndarray) -> np.ndarray:
-    return np.asarray(OUTCOMES, dtype=object)[np.asarray(codes, dtype=int)]

@@ -174,7 +174,7 @@ def sweep_spec(node: Mapping) -> SweepSpec:
         velocity_std=positive("sweep.velocity_std", node.get("velocity_std")),
         horizon=positive("sweep.horizon", node.get("horizon")),
         tol=positive("sweep.tol", node.get("tol")),
-        method=choice("sweep.method", node.get("method", "dopri5"), ("dopri5", "rk4")),
+        method=choice("sweep.method", node.get("method", "dop853"), ("dop853", "dopri5")),
         rtol=positive("sweep.rtol", node.get("rtol")),
         atol=positive("sweep.atol", node.get("atol")),
         max_steps=None if max_steps is None else positive_int("sweep.max_steps", max_steps),

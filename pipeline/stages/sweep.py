@@ -51,7 +51,7 @@ def initial_states(spec: RunSpec, sweep: SweepSpec, n: int, seed: int) -> tuple[
 def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show: bool) -> dict:
     settings = BatchSettings(horizon=sweep.horizon, u_max=spec.controller.u_max, tol=sweep.tol, method=sweep.method,
                              rtol=sweep.rtol, atol=sweep.atol, max_steps=sweep.max_steps, chunk=sweep.chunk)
-    system = FAMILIES[spec.family].batch_system(spec)
+    system = FAMILIES[spec.family].build(spec)
     started = time.perf_counter()
     with tqdm(total=x0.shape[0], desc=label, unit="state", disable=not show, file=sys.stderr) as bar:
         res = simulate_batch(system, x0, settings, progress=bar.update)

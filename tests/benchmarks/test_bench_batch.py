@@ -26,7 +26,7 @@ def _batch(controller, n, horizon, u_max=None):
     spec = spec_for("experiment=s2_run1", f"controller={controller}", f"horizon={horizon}")
     x0 = _x0(spec, n)
     settings = BatchSettings(horizon=horizon, rtol=1e-8, atol=1e-10, u_max=u_max or spec.controller.u_max)
-    return lambda: simulate_batch(s2.batch_system(spec), x0, settings)
+    return lambda: simulate_batch(s2.build(spec), x0, settings)
 
 
 def _record(benchmark, out, **info):
@@ -84,7 +84,7 @@ def test_bench_peak_memory_1e5_states(benchmark):
 
     def run():
         tracemalloc.start()
-        simulate_batch(s2.batch_system(spec), x0, BatchSettings(horizon=0.01, rtol=1e-8, atol=1e-10))
+        simulate_batch(s2.build(spec), x0, BatchSettings(horizon=0.01, rtol=1e-8, atol=1e-10))
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         return peak
@@ -102,5 +102,5 @@ def test_bench_batch_so3(benchmark, controller):
     spec = spec_for("experiment=so3_ic1", f"controller={controller}", "horizon=20.0")
     x0, _ = so3.basin_initial_states(spec, 1, 1000, 1.0)
     settings = BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10, u_max=spec.controller.u_max)
-    out = benchmark.pedantic(lambda: simulate_batch(so3.batch_system(spec), x0, settings), rounds=1, iterations=1)
+    out = benchmark.pedantic(lambda: simulate_batch(so3.build(spec), x0, settings), rounds=1, iterations=1)
     _record(benchmark, out, n=1000, horizon=20.0)

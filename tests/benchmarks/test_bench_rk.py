@@ -14,7 +14,7 @@ import pytest
 from scipy.integrate import DOP853
 
 from pipeline.control import closed_loop as cl
-from pipeline.sim import rk
+from pipeline.sim import batch, integrate, rk
 
 from ..sim.test_rk import R_NORTH, free_particle_state, scipy_stepped
 
@@ -50,7 +50,7 @@ def test_bench_dispatch_field(benchmark, fam, x, p):
 @pytest.mark.parametrize("impl", ["compiled", "scipy"])
 def test_bench_free_particle_20s(benchmark, impl):
     x0 = free_particle_state(1)
-    grid = rk.output_grid(T, DT)
+    grid = integrate.output_grid(T, DT)
     x_out, drift, st = np.empty((grid.size, 6)), np.empty(grid.size), np.zeros(rk.N_STATS)
     if impl == "compiled":
         def run():
@@ -70,10 +70,10 @@ def test_bench_batch_states_per_s(benchmark, threads):
     n = 1000
     rng = np.random.default_rng(0)
     x0 = np.array([free_particle_state(int(s), speed=float(rng.uniform(0.5, 2.0))) for s in rng.integers(1 << 30, size=n)])
-    loop = rk.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6)
-    settings = rk.BatchSettings(horizon=T, rtol=RTOL, atol=ATOL, max_step=MAX_STEP, threads=threads)
-    rk.simulate_batch(loop, x0[:4], settings)
-    out = benchmark.pedantic(rk.simulate_batch, args=(loop, x0, settings), rounds=3, iterations=1)
+    loop = integrate.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6)
+    settings = batch.BatchSettings(horizon=T, rtol=RTOL, atol=ATOL, max_step=MAX_STEP, threads=threads)
+    batch.simulate_batch(loop, x0[:4], settings)
+    out = benchmark.pedantic(batch.simulate_batch, args=(loop, x0, settings), rounds=3, iterations=1)
     benchmark.extra_info.update(n=n, threads=threads, states_per_s=n / benchmark.stats.stats.min,
                                 total_steps=int(out["steps"].sum()),
                                 steps_per_s=int(out["steps"].sum()) / benchmark.stats.stats.min)

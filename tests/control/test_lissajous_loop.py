@@ -105,30 +105,30 @@ def test_project_lands_on_TL_and_is_idempotent():
 
 @pytest.mark.parametrize("kind", LL.REFERENCES)
 def test_error_is_the_arc_distance(kind):
-    """error(x, p) with p[4] = t and error_at(t, x, p) equal lissajous.arc_distance(γ, γ_r(t)) of the batch API."""
+    """error(t, x, p) equals lissajous.arc_distance(γ, γ_r(t)) of the batch API."""
     rng = np.random.default_rng(6)
     p = LL.params("exact", KP, FD, kind)
     for t, s in rng.uniform(0, 2 * np.pi, (20, 2)):
         x = np.r_[liss.psi1(s), 0.0, 0.0, 0.0]
-        p[LL.P_TREF] = t
         expect = liss.arc_distance(x[:3], _ref(kind, t)[0])
-        assert LL.error(x, p) == expect == LL.error_at(t, x, p)
+        assert LL.error(t, x, p) == expect
 
 
 def test_unknown_codes_give_nan():
     x = np.r_[liss.psi1(1.0), 0.0, 0.0, 0.0]
     dx, u = np.empty(6), np.empty(3)
-    LL.field(0.0, x, np.array([5.0, KP, FD, 1.0, 0.0]), dx, u)
+    LL.field(0.0, x, np.array([5.0, KP, FD, 1.0]), dx, u)
     assert np.all(np.isnan(u))
-    LL.field(0.0, x, np.array([0.0, KP, FD, 9.0, 0.0]), dx, u)
+    LL.field(0.0, x, np.array([0.0, KP, FD, 9.0]), dx, u)
     assert not np.any(np.isfinite(u))
 
 
 @pytest.mark.parametrize("controller", ["agat_exact", "agat_printed"])
 @pytest.mark.parametrize("experiment", ["lissajous_run1", "lissajous_run2"])
-def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experiment, controller):
-    """p = params_from_spec(spec) makes field() the closed loop of pipeline.families.lissajous (vector_field) for the
-    configured runs, at states of TL at several times (relative 1e-12 where the law gain is not small)."""
+def test_family_params_give_the_configured_closed_loop(make_spec, experiment, controller):
+    """With p = families.lissajous.params(spec), field() is the configured closed loop composed from the batch API:
+    (γ̇, a_N(γ, γ̇) + law(γ, γ̇, γ_r, γ̇_r, γ̈_r)) with the family's law object and reference, at states of TL at several
+    times (relative 1e-12 where the law gain is not small)."""
     import warnings
 
     from pipeline.families import lissajous as fam
@@ -137,7 +137,8 @@ def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experimen
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         x0, _ = fam.initial_state(spec)
-    p = LL.params_from_spec(spec)
+    p = fam.params(spec)
+    law = fam.law(spec)
     rng = np.random.default_rng(10)
     for t in (0.0, 0.37, 1.9, 4.2):
         x = x0 if t == 0.0 else np.r_[liss.psi1(rng.uniform(0, 2 * np.pi)), rng.normal(size=3)]
@@ -146,6 +147,8 @@ def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experimen
             continue
         dx, u = np.empty(6), np.empty(3)
         LL.field(t, x, p, dx, u)
-        dx_fam, u_fam = fam.vector_field(spec)(t, x)
+        qr, vr, ar = fam.reference(spec.experiment.reference, t)
+        u_fam = law(x[:3], x[3:], qr, vr, ar)
+        dx_fam = np.r_[x[3:], fam.MANIFOLD.constraint_acceleration(x[:3], x[3:]) + u_fam]
         np.testing.assert_allclose(dx, dx_fam, rtol=1e-12, atol=1e-12 * np.max(np.abs(dx_fam)))
         np.testing.assert_allclose(u, u_fam, rtol=1e-12, atol=1e-12 * np.max(np.abs(u_fam)))

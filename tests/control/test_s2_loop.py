@@ -117,7 +117,7 @@ def test_error_is_the_great_circle_angle():
     p = s2_loop.params()
     for seed in range(20):
         x = _state(seed)
-        assert s2_loop.error(x, p) == sphere.great_circle_angle(x[0:3], x[6:9])
+        assert s2_loop.error(0.0, x, p) == sphere.great_circle_angle(x[0:3], x[6:9])
 
 
 def test_singular_states_and_unknown_law_give_non_finite_u():
@@ -133,9 +133,10 @@ def test_singular_states_and_unknown_law_give_non_finite_u():
 
 @pytest.mark.parametrize("controller", ["agat_exact", "agat_printed", "bullo_murray"])
 @pytest.mark.parametrize("experiment", ["s2_run1", "s2_run2"])
-def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experiment, controller):
-    """p = params_from_spec(spec) makes field() the closed loop of pipeline.families.s2 (vector_field) for the
-    configured runs, at the initial state and at perturbed states (relative 1e-13)."""
+def test_family_params_give_the_configured_closed_loop(make_spec, experiment, controller):
+    """With p = families.s2.params(spec), field() is the configured closed loop (eq. 130) composed from the batch
+    API: (γ̇, −|γ̇|²γ + law(γ, γ̇, γ_r, γ̇_r, γ̈_r), γ̇_r, γ̈_r) with the family's law object and γ̈_r =
+    reference_acceleration, at the initial state and at perturbed states (relative 1e-13)."""
     import warnings
 
     from pipeline.families import s2
@@ -144,13 +145,17 @@ def test_params_from_spec_reproduce_the_family_vector_field(make_spec, experimen
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         x0, _ = s2.initial_state(spec)
-    p = s2_loop.params_from_spec(spec)
+    p = s2.params(spec)
+    law = s2.law(spec)
     rng = np.random.default_rng(9)
     for k in range(5):
         x = x0 + (0.0 if k == 0 else 0.3) * rng.normal(size=12)
         s2_loop.project(x, p)
         dx, u = np.empty(12), np.empty(3)
         s2_loop.field(0.0, x, p, dx, u)
-        dx_fam, u_fam = s2.vector_field(spec)(0.0, x)
+        q, v, qr, vr = s2.split(x)
+        ar = s2.reference_acceleration(qr, vr, np.asarray(spec.experiment.ref_u))
+        u_fam = law(q, v, qr, vr, ar)
+        dx_fam = np.r_[v, s2.MANIFOLD.constraint_acceleration(q, v) + u_fam, vr, ar]
         np.testing.assert_allclose(dx, dx_fam, rtol=1e-13, atol=1e-13 * np.max(np.abs(dx_fam)))
         np.testing.assert_allclose(u, u_fam, rtol=1e-13, atol=1e-13 * np.max(np.abs(u_fam)))

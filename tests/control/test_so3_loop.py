@@ -187,7 +187,7 @@ def test_error_is_the_rotation_angle(seed, theta):
     k /= np.linalg.norm(k)
     Rr = x[12:21].reshape(3, 3)
     x[0:9] = (Rr @ so3.exp(theta * k)).ravel()
-    assert abs(L.error(x, params("agat_lie")) - theta) <= 1e-12
+    assert abs(L.error(0.0, x, params("agat_lie")) - theta) <= 1e-12
 
 
 def test_unknown_law_code_gives_nan():

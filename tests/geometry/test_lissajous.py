@@ -10,7 +10,8 @@ from scipy.integrate import quad
 from pipeline.spec import SolverSpec
 from pipeline.control.navigation import LinearNavigation
 from pipeline.geometry import lissajous as liss
-from pipeline.sim.integrate import ClosedLoop, simulate
+from pipeline.control import closed_loop, lissajous_loop
+from pipeline.sim.integrate import CompiledLoop, simulate
 
 angle = st.floats(0.0, 2 * np.pi, allow_nan=False)
 points = arrays(np.float64, (3,), elements=st.floats(-2.0, 2.0))
@@ -120,17 +121,7 @@ def test_nearest_point_is_the_global_minimiser(q):
 def test_free_particle_stays_on_L_and_conserves_speed(t0, speed):
     """Physics: γ̈ = a_N(γ, γ̇) (u = 0, geod1/geod2) integrated with pipeline.sim.integrate.simulate for 20 s keeps
     |h(γ)| ≤ 1e-9 on the whole output grid and conserves the speed |γ̇| (relative change ≤ 1e-8)."""
-    M = liss.LISSAJOUS
-
-    def rhs(t, x):
-        return np.concatenate([x[3:], M.constraint_acceleration(x[:3], x[3:])])
-
-    def project(x):
-        q, v = M.project_state(x[..., :3], x[..., 3:])
-        return np.concatenate([q, v], axis=-1)
-
-    loop = ClosedLoop(rhs=rhs, control=lambda t, x: np.zeros(np.shape(x)[:-1] + (3,)), project=project,
-                      drift=lambda x: np.maximum(*M.drift(x[..., :3], x[..., 3:])))
+    loop = CompiledLoop(closed_loop.FAM_LISSAJOUS, lissajous_loop.params(lissajous_loop.LAW_FREE), lissajous_loop.DIM)
     x0 = np.concatenate([liss.psi1(t0), speed * liss.dpsi1(t0) / liss.speed(t0)])
     solver = SolverSpec(name="dop853", method="DOP853", rtol=1e-10, atol=1e-12, reproject_every=0.5)
     res = simulate(loop, x0, 20.0, 0.01, solver, u_max=1e6)

@@ -1,4 +1,5 @@
-"""The batched simulator: agreement with the single-run path, masking of bad rows, O(N) summaries, RK4 order."""
+"""The batched simulator on the families' closed loops: agreement with the single-run path, masking of bad rows,
+O(N) summaries, chunking. (Orders, statuses and the settle rule on test systems: test_rk.py.)"""
 import numpy as np
 import pytest
 
@@ -31,7 +32,7 @@ def test_batch_agrees_with_single_run(make_spec, controller, horizon, n):
     spec = make_spec("experiment=s2_run1", f"controller={controller}", f"horizon={horizon}", "output_dt=0.01")
     paper, _ = s2.initial_state(spec)
     x0 = np.vstack([paper[None], _x0(spec, n, 5)])
-    out = simulate_batch(s2.batch_system(spec), x0, BatchSettings(horizon=horizon, **SETTINGS))
+    out = simulate_batch(s2.build(spec), x0, BatchSettings(horizon=horizon, **SETTINGS))
     names = outcome_names(out["outcome"])
     for i in range(x0.shape[0]):
         res, cls, e_end = _single(spec, x0[i])
@@ -52,10 +53,10 @@ def test_bad_rows_do_not_poison_the_others(make_spec):
     anti = good[1].copy()
     anti[0:3] = -anti[6:9]
     settings = BatchSettings(horizon=3.0, **SETTINGS)
-    mixed = simulate_batch(s2.batch_system(spec), np.vstack([nan_row, good[:2], anti, good[2:]]), settings)
-    alone = simulate_batch(s2.batch_system(spec), good, settings)
+    mixed = simulate_batch(s2.build(spec), np.vstack([nan_row, good[:2], anti, good[2:]]), settings)
+    alone = simulate_batch(s2.build(spec), good, settings)
     assert mixed["outcome"][0] == BREAKDOWN and mixed["t_breakdown"][0] == 0.0
-    assert mixed["outcome"][3] == BREAKDOWN and mixed["t_breakdown"][3] == 0.0
+    assert mixed["outcome"][3] == BREAKDOWN and mixed["t_breakdown"][3] < 1e-6  # at once (rounding leaves |u(0)| finite)
     rows = [1, 2, 4, 5]
     for key in ("outcome", "final_error", "peak_u", "min_error", "steps", "t_end"):
         np.testing.assert_array_equal(mixed[key][rows], alone[key], err_msg=key)
@@ -64,7 +65,7 @@ def test_bad_rows_do_not_poison_the_others(make_spec):
 def test_summaries_are_per_trajectory_only(make_spec):
     """Memory O(N): every returned array has shape (N,) — no trajectory is stored."""
     spec = make_spec("experiment=s2_run1", "controller=bullo_murray", "horizon=0.5")
-    out = simulate_batch(s2.batch_system(spec), _x0(spec, 7, 1), BatchSettings(horizon=0.5, **SETTINGS))
+    out = simulate_batch(s2.build(spec), _x0(spec, 7, 1), BatchSettings(horizon=0.5, **SETTINGS))
     assert all(np.shape(v) == (7,) for v in out.values())
 
 
@@ -72,25 +73,10 @@ def test_chunking_does_not_change_results(make_spec):
     """Integrating in chunks of 3 rows gives bitwise the same summaries as one chunk (rows are independent)."""
     spec = make_spec("experiment=s2_run1", "controller=bullo_murray", "horizon=1")
     x0 = _x0(spec, 8, 2)
-    a = simulate_batch(s2.batch_system(spec), x0, BatchSettings(horizon=1.0, **SETTINGS))
-    b = simulate_batch(s2.batch_system(spec), x0, BatchSettings(horizon=1.0, chunk=3, **SETTINGS))
+    a = simulate_batch(s2.build(spec), x0, BatchSettings(horizon=1.0, **SETTINGS))
+    b = simulate_batch(s2.build(spec), x0, BatchSettings(horizon=1.0, chunk=3, **SETTINGS))
     for key in a:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
-
-
-def test_rk4_fixed_step_converges_at_fourth_order(make_spec):
-    """The fixed-step path (the shape a Lie-group step plugs into) has observed order ≈ 4: the fitted slope of
-    log|e_T(h) − e_T(h_ref)| against log h over h = 0.02, 0.01, 0.005 lies in [3.5, 4.5] (BM, run-1 state, T = 5 s)."""
-    spec = make_spec("experiment=s2_run1", "controller=bullo_murray", "horizon=5")
-    x0, _ = s2.initial_state(spec)
-    fe = {}
-    for dt in (0.02, 0.01, 0.005, 0.00125):
-        fe[dt] = simulate_batch(s2.batch_system(spec), x0[None], BatchSettings(horizon=5.0, method="rk4", dt=dt))
-    ref = fe[0.00125]["final_error"][0]
-    hs = np.array([0.02, 0.01, 0.005])
-    d = np.array([abs(fe[h]["final_error"][0] - ref) for h in hs])
-    slope = np.polyfit(np.log(hs), np.log(d), 1)[0]
-    assert 3.5 <= slope <= 4.5, slope
 
 
 def test_converged_requires_settling_below_tolerance():
@@ -116,7 +102,7 @@ def test_so3_batch_agrees_with_single_run(make_spec, controller):
     paper, _ = so3.initial_state(spec)
     sampled, _ = so3.basin_initial_states(spec, 5, 2, 1.0)
     x0 = np.vstack([paper[None], sampled])
-    out = simulate_batch(so3.batch_system(spec), x0, BatchSettings(horizon=40.0, **SETTINGS))
+    out = simulate_batch(so3.build(spec), x0, BatchSettings(horizon=40.0, **SETTINGS))
     names = outcome_names(out["outcome"])
     converged = 0
     for i in range(x0.shape[0]):

@@ -1,55 +1,12 @@
-"""The single-run integrator: free motion stays on TS² and conserves speed; the control cap is a terminal event."""
+"""The single-run wrapper of the compiled integrator: the output grid, and ``CompiledLoop``'s batch API (rows of
+``(K, d)``) giving row by row what the per-state kernels give. The integrator itself is tested in test_rk.py."""
 import numpy as np
 
-from pipeline.spec import SolverSpec
-from pipeline.families import s2
-from pipeline.geometry import sphere
-from pipeline.sim.integrate import ClosedLoop, output_grid, simulate
+from pipeline.control import closed_loop as cl
+from pipeline.sim.integrate import CompiledLoop, output_grid
 
-DOP853 = SolverSpec("dop853", "DOP853", 1e-10, 1e-12, 0.5, 0.05)
-
-
-def free_particle_loop():
-    def rhs(t, x):
-        q, v = x[:3], x[3:]
-        return np.concatenate([v, sphere.constraint_acceleration(q, v)])
-
-    def project(x):
-        q, v = sphere.project_state(x[..., :3], x[..., 3:])
-        return np.concatenate([q, v], axis=-1)
-
-    def drift(x):
-        return np.maximum(*sphere.drift(x[..., :3], x[..., 3:]))
-
-    return ClosedLoop(rhs=rhs, control=lambda t, x: np.zeros(np.shape(x)[:-1] + (3,)), project=project, drift=drift)
-
-
-def test_free_particle_stays_on_sphere_and_keeps_its_speed_for_20_s():
-    """Geodesic flow on S² (eq. 130, u = 0): drift ≤ 1e-9 at the steps and on the grid, |γ̇| constant to 1e-9, and
-    the path is the great circle exp_q(t v) (closed form) to 1e-7."""
-    q0 = np.array([1.0, 0.0, 0.0])
-    v0 = np.array([0.0, 2.0, 1.0])
-    loop = free_particle_loop()
-    res = simulate(loop, np.concatenate([q0, v0]), 20.0, 1e-3, DOP853, u_max=1.0)
-    assert res.status == "ok" and res.t[-1] == 20.0
-    q, v = res.x[:, :3], res.x[:, 3:]
-    assert res.stats["step_drift_max"] <= 1e-9 and np.max(res.drift) <= 1e-9
-    assert np.max(loop.drift(res.x)) <= 1e-14  # returned states are projected
-    speed = np.linalg.norm(v, axis=1)
-    assert np.max(np.abs(speed - np.linalg.norm(v0))) <= 1e-9
-    exact = sphere.exp(q0, res.t[:, None] * v0)
-    assert np.max(np.abs(q - exact)) < 1e-7
-
-
-def test_control_cap_ends_run_with_breakdown_at_the_crossing_time():
-    """With |u(t)| = e^t (closed form) and u_max = e², the run stops with status breakdown at t_end = 2 (±1e-9)."""
-    base = free_particle_loop()
-    loop = ClosedLoop(rhs=base.rhs, control=lambda t, x: np.exp(t) * np.ones(np.shape(x)[:-1] + (1,)),
-                      project=base.project, drift=base.drift)
-    res = simulate(loop, np.array([1.0, 0, 0, 0, 1.0, 0]), 5.0, 1e-3, DOP853, u_max=np.exp(2.0))
-    assert res.status == "breakdown"
-    assert abs(res.t_end - 2.0) < 1e-9
-    assert res.t[-1] <= res.t_end
+from ..conftest import spec_for
+from pipeline import families
 
 
 def test_output_grid_includes_horizon():
@@ -60,10 +17,26 @@ def test_output_grid_includes_horizon():
     assert g2[-1] == 1.0 and np.allclose(g2[:-1], [0, 0.3, 0.6, 0.9])
 
 
-def test_s2_projection_is_idempotent_and_maps_onto_both_tangent_bundles():
-    """s2.project puts system and reference on TS²; a second projection changes nothing."""
+def test_compiled_loop_rows_equal_the_per_state_kernels():
+    """field/project/drift/error of CompiledLoop on (2, 3, d) states and per-row times equal the dispatch kernels
+    called on each state (shapes kept)."""
+    spec = spec_for("experiment=s2_run1", "controller=agat_exact")
+    loop = families.FAMILIES["s2"].build(spec)
     rng = np.random.default_rng(5)
-    x = rng.normal(size=12)
-    p = s2.project(x)
-    assert np.max(s2.drift(p)) < 1e-14
-    np.testing.assert_allclose(s2.project(p), p, atol=1e-15)
+    X = rng.normal(size=(2, 3, 12))
+    T = rng.uniform(0, 1, size=(2, 3))
+    DX, U = loop.field(T, X)
+    P = loop.project(X)
+    assert DX.shape == X.shape and U.shape == (2, 3, 3) and P.shape == X.shape
+    for idx in np.ndindex(2, 3):
+        dx, u = np.empty(12), np.empty(3)
+        cl.field(cl.FAM_S2, T[idx], X[idx].copy(), loop.p, dx, u)
+        np.testing.assert_array_equal(DX[idx], dx)
+        np.testing.assert_array_equal(U[idx], u)
+        y = X[idx].copy()
+        cl.project(cl.FAM_S2, y, loop.p)
+        np.testing.assert_array_equal(P[idx], y)
+        assert loop.drift(X)[idx] == cl.drift(cl.FAM_S2, X[idx].copy(), loop.p)
+        assert loop.error(T, X)[idx] == cl.error(cl.FAM_S2, T[idx], X[idx].copy(), loop.p)
+    assert np.max(loop.drift(P)) < 1e-14  # projected states are on TS² × TS²
+    np.testing.assert_allclose(loop.project(P), P, atol=1e-15)  # and projecting again changes nothing

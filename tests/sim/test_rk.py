@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import DOP853, RK45
 
 from pipeline.control import closed_loop as cl
-from pipeline.sim import rk
+from pipeline.sim import batch, integrate, rk
 
 P_OSC = np.array([1.0])
 X_OSC = np.array([1.0, 0.0])  # x(t) = cos t
@@ -93,7 +93,7 @@ def test_adaptive_error_follows_tolerance(method):
 @pytest.mark.parametrize("method", ["DOP853", "RK45"])
 def test_free_particle_on_s2_keeps_speed_and_great_circle(method):
     x0 = free_particle_state(1)
-    grid = rk.output_grid(20.0, 0.01)
+    grid = integrate.output_grid(20.0, 0.01)
     rtol, atol = 1e-10, 1e-12
     status, t_end, k, x, drift, st = run(cl.FAM_TEST_S2_FREE, R_NORTH, x0, grid, method, rtol, atol, 0.05)
     assert (status, t_end, k) == (rk.OK, 20.0, grid.size)
@@ -142,7 +142,7 @@ def scipy_stepped(cls, x0, grid, rtol, atol, max_step):
 @pytest.mark.parametrize("rtol,atol,max_step", [(1e-10, 1e-12, 0.05), (1e-8, 1e-10, np.inf), (1e-6, 1e-9, np.inf)])
 def test_step_sequence_and_grid_states_match_scipy(method, cls, rtol, atol, max_step):
     x0 = free_particle_state(2, speed=2.0)
-    grid = rk.output_grid(20.0, 0.05)
+    grid = integrate.output_grid(20.0, 0.05)
     steps_ref, x_ref = scipy_stepped(cls, x0, grid, rtol, atol, max_step)
     status, _, k, x, _, st = run(cl.FAM_TEST_S2_FREE, R_NORTH, x0, grid, method, rtol, atol, max_step)
     assert status == rk.OK and k == grid.size
@@ -157,7 +157,7 @@ def test_step_sequence_and_grid_states_match_scipy(method, cls, rtol, atol, max_
 def test_cap_crossing_located_at_closed_form_time(method, c, u_max):
     """u = (c t, 0, 0): |u| reaches u_max at t* = u_max / c."""
     t_star = u_max / c
-    grid = rk.output_grid(10.0, 0.01)
+    grid = integrate.output_grid(10.0, 0.01)
     status, t_end, k, x, _, st = run(cl.FAM_TEST_OSC, [1.0, c], X_OSC, grid, method, u_max=u_max)
     assert status == rk.BREAKDOWN and st[rk.STAT_REASON] == rk.REASON_CAP
     assert t_end == pytest.approx(t_star, abs=1e-9)
@@ -174,7 +174,7 @@ def test_cap_at_t0_is_breakdown_at_0():
 @pytest.mark.parametrize("method", ["DOP853", "RK45"])
 def test_singular_law_is_breakdown_at_the_singular_time(method):
     """u = nan for t ≥ t_s (ẋ finite): breakdown located at t_s."""
-    status, t_end, _, _, _, st = run(cl.FAM_TEST_OSC, [1.0, 0.0, 2.345], X_OSC, rk.output_grid(5.0, 0.1), method)
+    status, t_end, _, _, _, st = run(cl.FAM_TEST_OSC, [1.0, 0.0, 2.345], X_OSC, integrate.output_grid(5.0, 0.1), method)
     assert status == rk.BREAKDOWN and st[rk.STAT_REASON] == rk.REASON_CAP
     assert t_end == pytest.approx(2.345, abs=1e-9)
 
@@ -197,7 +197,7 @@ def test_blowup_collapses_the_step_size():
 
 
 def test_step_budget_is_step_limited():
-    grid = rk.output_grid(20.0, 0.01)
+    grid = integrate.output_grid(20.0, 0.01)
     status, t_end, k, _, _, st = run(cl.FAM_TEST_S2_FREE, R_NORTH, free_particle_state(), grid, max_steps=10)
     assert status == rk.STEP_LIMITED and st[rk.STAT_STEPS] == 10 and 0 < t_end < 20.0
     assert k == np.searchsorted(grid, t_end, side="right")
@@ -212,9 +212,9 @@ def test_simulate_wrapper_and_radau_fallback():
         reproject_every: float = 1.0
         max_step: float = 0.05
 
-    loop = rk.CompiledLoop(cl.FAM_TEST_OSC, np.array([1.0, 2.0]), 2)
+    loop = integrate.CompiledLoop(cl.FAM_TEST_OSC, np.array([1.0, 2.0]), 2)
     for method in ("DOP853", "RK45", "Radau"):
-        res = rk.simulate(loop, X_OSC, 5.0, 0.01, Solver(method), u_max=7.0)
+        res = integrate.simulate(loop, X_OSC, 5.0, 0.01, Solver(method), u_max=7.0)
         assert res.status == "breakdown" and res.t_end == pytest.approx(3.5, abs=1e-9 if method != "Radau" else 1e-6)
         assert res.x.shape == (res.t.size, 2) and res.t[-1] <= res.t_end and "u_max" in res.reason
         np.testing.assert_allclose(res.x[:, 0], np.cos(res.t), atol=1e-6)
@@ -229,16 +229,16 @@ BATCH_KEYS = {"outcome", "t_end", "t_breakdown", "final_error", "min_error", "pe
 def test_batch_identical_rows_equal_the_single_run():
     x0 = free_particle_state(3)
     T = 7.0
-    s = rk.BatchSettings(horizon=T, u_max=1e6, tol=1e-3, rtol=1e-10, atol=1e-12, max_step=0.05, chunk=16)
+    s = batch.BatchSettings(horizon=T, u_max=1e6, tol=1e-3, rtol=1e-10, atol=1e-12, max_step=0.05, chunk=16)
     done = []
-    out = rk.simulate_batch(rk.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), np.tile(x0, (40, 1)), s, done.append)
+    out = batch.simulate_batch(integrate.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), np.tile(x0, (40, 1)), s, done.append)
     assert BATCH_KEYS <= set(out) and sum(done) == 40 and len(done) == 3
     for key, v in out.items():
         assert v.shape == (40,) and np.array_equal(v, np.full(40, v[0]), equal_nan=True), key
     status, t_end, _, x, _, st = run(cl.FAM_TEST_S2_FREE, R_NORTH, x0, [0.0, T], "DOP853", 1e-10, 1e-12, 0.05)
     assert out["status"][0] == status == rk.OK and out["t_end"][0] == t_end
     assert out["steps"][0] == st[rk.STAT_STEPS] and out["nfev"][0] <= st[rk.STAT_NFEV]
-    assert out["final_error"][0] == pytest.approx(cl.error(cl.FAM_TEST_S2_FREE, x[1], R_NORTH), abs=1e-13)
+    assert out["final_error"][0] == pytest.approx(cl.error(cl.FAM_TEST_S2_FREE, 0.0, x[1], R_NORTH), abs=1e-13)
     assert out["outcome"][0] == rk.NOT_CONVERGED and np.isnan(out["t_breakdown"][0])
 
 
@@ -248,8 +248,8 @@ def test_batch_rows_equal_single_runs():
     N, T, u_max = 37, 6.0, 5.0
     P = np.column_stack([rng.uniform(0.5, 3.0, N), rng.choice([0.0, 0.5, 2.0, 4.0], N)])
     X0 = rng.normal(size=(N, 2))
-    s = rk.BatchSettings(horizon=T, u_max=u_max, tol=1e-3, method="RK45", rtol=1e-9, atol=1e-11, chunk=8)
-    out = rk.simulate_batch(P, X0, s, fam=cl.FAM_TEST_OSC)
+    s = batch.BatchSettings(horizon=T, u_max=u_max, tol=1e-3, method="RK45", rtol=1e-9, atol=1e-11, chunk=8)
+    out = batch.simulate_batch(P, X0, s, fam=cl.FAM_TEST_OSC)
     for i in range(N):
         status, t_end, _, x, _, st = run(cl.FAM_TEST_OSC, P[i], X0[i], [0.0, T], "RK45", 1e-9, 1e-11, u_max=u_max)
         assert out["status"][i] == status and out["t_end"][i] == t_end and out["steps"][i] == st[rk.STAT_STEPS]
@@ -269,25 +269,25 @@ def test_batch_settles_and_stays_rule():
     q0 = np.array([np.sin(th0), 0.0, np.cos(th0)])
     v0 = w * np.array([-np.cos(th0), 0.0, np.sin(th0)])  # towards the north pole
     x0 = np.concatenate([q0, v0])[None, :]
-    loop = rk.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6)
+    loop = integrate.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6)
     T_cross = th0 / w
-    out = rk.simulate_batch(loop, x0, rk.BatchSettings(horizon=T_cross, tol=tol, max_step=0.01))
+    out = batch.simulate_batch(loop, x0, batch.BatchSettings(horizon=T_cross, tol=tol, max_step=0.01))
     assert out["outcome"][0] == rk.CONVERGED and out["final_error"][0] < 1e-8
     assert (th0 - tol) / w <= out["t_settle"][0] <= (th0 - tol) / w + 0.01
     assert out["t_first_below"][0] == out["t_settle"][0]
-    out = rk.simulate_batch(loop, x0, rk.BatchSettings(horizon=T_cross + 1.0, tol=tol, max_step=0.01))
+    out = batch.simulate_batch(loop, x0, batch.BatchSettings(horizon=T_cross + 1.0, tol=tol, max_step=0.01))
     assert out["outcome"][0] == rk.NOT_CONVERGED and np.isnan(out["t_settle"][0])
     assert out["t_first_below"][0] == pytest.approx((th0 - tol) / w, abs=0.01)
     assert out["min_error"][0] < tol and out["final_error"][0] == pytest.approx(w * 1.0, abs=1e-8)
     # at rest on the reference: converged from t = 0
-    out = rk.simulate_batch(loop, np.array([[0, 0, 1.0, 0, 0, 0]]), rk.BatchSettings(horizon=2.0, tol=tol))
+    out = batch.simulate_batch(loop, np.array([[0, 0, 1.0, 0, 0, 0]]), batch.BatchSettings(horizon=2.0, tol=tol))
     assert out["outcome"][0] == rk.CONVERGED and out["t_settle"][0] == 0.0 == out["t_first_below"][0]
 
 
 def test_batch_step_limited_and_nonfinite_rows():
     x0 = np.vstack([free_particle_state(5), np.full(6, np.nan)])
-    out = rk.simulate_batch(rk.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), x0,
-                            rk.BatchSettings(horizon=20.0, max_steps=5))
+    out = batch.simulate_batch(integrate.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), x0,
+                            batch.BatchSettings(horizon=20.0, max_steps=5))
     assert out["step_limited"].tolist() == [True, False] and out["steps"][0] == 5
     assert out["outcome"].tolist() == [rk.NOT_CONVERGED, rk.BREAKDOWN_OUTCOME]
     assert out["t_breakdown"][1] == 0.0 and out["peak_u"][1] == np.inf
@@ -303,5 +303,5 @@ def test_integrate_checks_shapes_the_kernels_do_not():
     with pytest.raises(ValueError, match="method"):
         run(cl.FAM_TEST_OSC, P_OSC, X_OSC, grid, method="Euler")
     with pytest.raises(ValueError, match="expected"):
-        rk.simulate_batch(rk.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), np.zeros((2, 5)),
-                          rk.BatchSettings(horizon=1.0))
+        batch.simulate_batch(integrate.CompiledLoop(cl.FAM_TEST_S2_FREE, R_NORTH, 6), np.zeros((2, 5)),
+                          batch.BatchSettings(horizon=1.0))
