@@ -98,3 +98,11 @@ def exact_rhs(gains, q, v, qr, vr, ar):
     Edot = ap1(A1, v) + ap1(A2, vr)
     return (-gains.kp * HEIGHT_Z.grad(E) + gains.f_diss * Edot - ap1(A1, sphere.constraint_acceleration(q, v))
             - ap1(A2, ar) - ap2(EM.d1d1E(q, qr), v, v) - 2 * ap2(EM.d1d2E(q, qr), v, vr) - ap2(EM.d2d2E(q, qr), vr, vr))
+
+
+def test_E_reaches_the_minimum_only_on_the_diagonal():
+    """Definition 2 asks E(q, q) = q_0 but not the converse, which tracking needs; for eq. 126 (corrected) it holds:
+    E = (0, 0, −1) ⇔ c = 1 ⇔ q1 = q2 (|E − q_0| = 2 sin(θ/2))."""
+    q1, q2 = _pairs(1000, 4)
+    theta = sphere.great_circle_angle(q1, q2)
+    np.testing.assert_allclose(np.linalg.norm(EM.E(q1, q2) - [0, 0, -1], axis=-1), 2 * np.sin(theta / 2), atol=1e-12)

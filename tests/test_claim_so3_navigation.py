@@ -69,3 +69,16 @@ def test_equal_weights_are_degenerate():
     E = so3.exp(np.pi * np.array([np.cos(0.3), np.sin(0.3), 0.0]))
     assert np.allclose(dpsi(Pd, E), 0, atol=1e-12)
     assert np.min(np.abs(np.linalg.eigvalsh(psi_hessian(Pd, E)))) < 1e-12
+
+
+def test_error_map_and_psi_are_a_compatible_pair():
+    """Definition 2 for errmap E(g, h) = h g⁻¹ and ψ = tr(P(I₃ − E)): ψ(E(g, h)) = ψ(E(h, g)) (tr(PEᵀ) = tr(PE) for P
+    symmetric) and E(g, g) = I₃, the minimum of ψ; and E(g, h) = I₃ only if g = h (the property Definition 2 omits)."""
+    from pipeline.control.agat_lie import error_map
+
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        g, h = so3.exp(rng.normal(size=3) * 2), so3.exp(rng.normal(size=3) * 2)
+        assert abs(psi(P, error_map(g, h)) - psi(P, error_map(h, g))) < 1e-12
+        np.testing.assert_allclose(error_map(g, g), np.eye(3), atol=1e-14)
+        assert psi(P, error_map(g, h)) > 0
