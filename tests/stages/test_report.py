@@ -9,4 +9,4 @@ def test_basin_verdict_reports_counts_interval_and_step_limited_rows():
     line = basin_verdict("s2_basin", "agat_exact", rec)
     lo, hi = rec["fractions"]["converged"]["wilson95"]
     assert "converged from 2 of 5" in line and f"[{lo:.4g}, {hi:.4g}]" in line
-    assert "breakdown 1, not converged 2 (1 of them stopped by sweep.max_steps)" in line
+    assert "breakdown 1, step_limited 1, not converged within the horizon 1" in line
