@@ -6,6 +6,7 @@ defaults:
   - solver: dop853
   - controller: agat_exact
   - experiment: s2_run1
+  - override hydra/job_logging: stdout   # no <job>.log file: a run folder is written aside and swapped in whole
 
 hydra:
   run:
@@ -17,5 +18,5 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [experiment, controller, solver, results_dir, progress]
-  output_subdir: .hydra
+        exclude_keys: [experiment, controller, results_dir, progress, run_id]
+  output_subdir: null   # .hydra/ is written by the task into the staged folder (pipeline/stages/cli.py:stage_task)

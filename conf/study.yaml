@@ -2,6 +2,7 @@
 defaults:
   - _self_
   - sweep: s2_basin
+  - override hydra/job_logging: stdout
 
 results_dir: results
 progress: true
@@ -9,6 +10,9 @@ progress: true
 hydra:
   run:
     dir: ${results_dir}/sweeps/${sweep.name}
+  sweep:
+    dir: ${results_dir}/multirun/${sweep.name}
+    subdir: ${hydra:job.override_dirname}
   output_subdir: null
   job:
     chdir: false

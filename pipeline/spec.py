@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Mapping, Optional
 
@@ -158,3 +159,59 @@ def config_hash(plain: Mapping) -> str:
     """sha256 of the resolved config (canonical JSON, sorted keys), first 16 hex digits."""
     blob = json.dumps(plain, sort_keys=True, separators=(",", ":"), default=str).encode()
     return hashlib.sha256(blob).hexdigest()[:16]
+
+
+# ---------------------------------------------------------------------------------------------- stated limits --
+MAX_GRID_POINTS = 10**7
+"""horizon / output_dt + 1 output points at most (10⁷ points × a 24-number state × 8 B ≈ 2 GB for the states alone)."""
+MAX_SOLVER_STEPS = 10**7
+"""solver.max_step ≥ horizon / MAX_SOLVER_STEPS: at most 10⁷ forced steps (the stepped integrator does ~10⁴ per s)."""
+MAX_STATE = 1e6
+"""|every number of an experiment (initial states, reference force, inertia)| ≤ 1e6: squares stay far from overflow."""
+MAX_GAIN = 1e12
+"""controller.kp, |controller.f_diss|, controller.p and the sweep grid gains ≤ 1e12."""
+MAX_SWEEP_BYTES = 4 * 2**30
+"""A basin study keeps every outcome row in memory: rows × SWEEP_BYTES_PER_ROW must stay below 4 GiB."""
+SWEEP_BYTES_PER_ROW = 1024
+"""Bytes per (initial state × law) row: the sampled state (≤ 24 numbers), ~10 outcome fields, the table's copies."""
+MAX_SWEEP_HORIZON = 1e4
+"""sweep.horizon ≤ 1e4 s (2·10⁶ rk4 steps per state at dt = 5 ms; the laws' run specs keep a 1 ms grid below MAX_GRID_POINTS)."""
+
+NAME_CHARS = "A-Za-z0-9_.+=,-"
+_NAME_RE = re.compile(f"[{NAME_CHARS}]+")
+
+
+def name(key: str, value: Any) -> str:
+    """A file-system name (run id, study name): letters, digits and ``_ . + = , -``; not empty, not ``.``/``..``."""
+    if not isinstance(value, str) or not _NAME_RE.fullmatch(value) or value in (".", ".."):
+        raise ConfigError(key, value, f"not a valid name (use only the characters {NAME_CHARS}; no '/', not empty, "
+                          "not '.' or '..')", f"set {key}=<name>")
+    return value
+
+
+def bounded(key: str, value: float, limit: float, what: str = "its stated limit") -> float:
+    if abs(value) > limit:
+        raise ConfigError(key, value, f"|value| > {limit:g} ({what})", f"choose |{key}| ≤ {limit:g}")
+    return value
+
+
+def numbers_within(prefix: str, node: Any, limit: float) -> None:
+    """Every number below ``node`` (nested dicts / lists) is finite and within ±limit; the key is named."""
+    if isinstance(node, Mapping):
+        for k, v in node.items():
+            numbers_within(f"{prefix}.{k}" if prefix else str(k), v, limit)
+    elif isinstance(node, (list, tuple)):
+        for i, v in enumerate(node):
+            numbers_within(f"{prefix}[{i}]", v, limit)
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        bounded(prefix, finite_number(prefix, node), limit, "a bound on every state/parameter entry against overflow")
+
+
+def known_keys(prefix: str, node: Any, allowed: tuple[str, ...] | set[str]) -> None:
+    """Refuse keys of ``node`` not in ``allowed`` (a typo such as ``+controller.Kp=2`` must not pass silently)."""
+    if not isinstance(node, Mapping):
+        return
+    for k in node:
+        if k not in allowed:
+            raise ConfigError(f"{prefix}.{k}" if prefix else str(k), node[k], "unknown key",
+                              f"known keys{' of ' + prefix if prefix else ''}: {', '.join(sorted(allowed))}")

@@ -29,7 +29,7 @@ from ..geometry.linalg import dot
 from ..sim.batch import BatchSystem
 from ..sim.integrate import ClosedLoop
 from ..sim.sampling import lissajous_initial_states
-from ..spec import ConfigError, ControllerSpec, RunSpec, choice, scalar_gain, vector
+from ..spec import ConfigError, known_keys, ControllerSpec, RunSpec, choice, scalar_gain, vector
 from .common import STRICT_TOL, apply_policy, vector_columns
 
 LAWS = ("agat",)
@@ -52,8 +52,11 @@ class LissajousExperiment:
 
 
 def parse_experiment(node: Mapping) -> LissajousExperiment:
+    known_keys("experiment", node, ("name", "manifold", "reference", "system"))
     ref = node.get("reference") or {}
     sys_ = node.get("system") or {}
+    known_keys("experiment.reference", ref, ("kind", "q0", "v0"))
+    known_keys("experiment.system", sys_, ("q0", "v0"))
     return LissajousExperiment(
         name=str(node.get("name")),
         reference=choice("experiment.reference.kind", ref.get("kind"), REFERENCES),

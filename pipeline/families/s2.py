@@ -23,7 +23,7 @@ from ..geometry import sphere
 from ..sim.batch import BatchSystem
 from ..sim.integrate import ClosedLoop
 from ..sim.sampling import s2_initial_states
-from ..spec import ConfigError, ControllerSpec, RunSpec, scalar_gain, vector
+from ..spec import ConfigError, known_keys, ControllerSpec, RunSpec, scalar_gain, vector
 from .common import apply_policy, vector_columns
 
 LAWS = ("agat", "bullo_murray")
@@ -43,8 +43,11 @@ class S2Experiment:
 
 
 def parse_experiment(node: Mapping) -> S2Experiment:
+    known_keys("experiment", node, ("name", "manifold", "reference", "system"))
     ref = node.get("reference") or {}
     sys_ = node.get("system") or {}
+    known_keys("experiment.reference", ref, ("q0", "v0", "u"))
+    known_keys("experiment.system", sys_, ("q0", "v0"))
     return S2Experiment(
         name=str(node.get("name")),
         ref_q0=vector("experiment.reference.q0", ref.get("q0"), 3),

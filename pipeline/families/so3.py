@@ -23,7 +23,7 @@ from ..geometry.rigid_body import angular_acceleration
 from ..sim.batch import BatchSystem
 from ..sim.integrate import ClosedLoop
 from ..sim.sampling import so3_initial_states
-from ..spec import ConfigError, ControllerSpec, RunSpec, matrix, vector
+from ..spec import ConfigError, known_keys, ControllerSpec, RunSpec, matrix, vector
 from .common import apply_policy, vector_columns
 
 LAWS = ("agat_lie", "bullo_murray")
@@ -70,14 +70,18 @@ def parse_inertia(node) -> Inertia:
     """The ``inertia`` config node {name, matrix} → Inertia, checked symmetric positive definite."""
     if not isinstance(node, Mapping) or node.get("matrix") is None:
         raise ConfigError("inertia", node, "no inertia selected for an SO(3) run", "pass inertia=default, see conf/inertia/")
+    known_keys("inertia", node, ("name", "matrix"))
     raw = node.get("matrix")
     M = _spd("inertia.matrix", matrix("inertia.matrix", raw, 3), raw)
     return Inertia(name=str(node.get("name", "custom")), matrix=tuple(map(tuple, M.tolist())))
 
 
 def parse_experiment(node: Mapping) -> SO3Experiment:
+    known_keys("experiment", node, ("name", "manifold", "reference", "system"))
     ref = node.get("reference") or {}
     sys_ = node.get("system") or {}
+    known_keys("experiment.reference", ref, ("inertia", "R0", "momentum0"))
+    known_keys("experiment.system", sys_, ("R0", "momentum0"))
     ref_I = matrix("experiment.reference.inertia", ref.get("inertia"), 3)
     _spd("experiment.reference.inertia", ref_I, ref.get("inertia"))
 

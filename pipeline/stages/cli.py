@@ -1,19 +1,35 @@
-"""Command-line boundary shared by the Hydra stages: bad input becomes one line on stderr and exit status 2.
+"""Command-line boundary shared by the Hydra stages: bad input becomes one line on stderr and exit status 2, and
+nothing is written before every check has passed.
 
-Hydra itself reports composition errors (unknown keys, wrong types) with a message and exit status 1; ``run_hydra``
-checks config-group choices first (so an unknown experiment/controller/solver name gets a one-line answer listing
-the valid ones) and turns any failure *before* the task starts into exit status 2.
+``run_hydra`` composes the configs exactly as Hydra will (the same argument parser, ``--config-path``,
+``--config-name``, ``--config-dir``, ``hydra.searchpath``, launcher and sweeper overrides) and, for a multirun (``-m``),
+expands the sweep into its jobs itself (Hydra's own ``BasicSweeper.split_arguments``). For every job it then checks,
+before Hydra creates any folder:
+
+* the task config: known keys only (``config.schema_errors``), interpolations that resolve and call no resolver
+  (``config.check_interpolations``), the stage's own ``validate`` (typed spec, family checks, initial state, limits);
+* the output folder: it lies inside ``<results_dir>/<area>/`` (``runs``/``multirun`` for simulate,
+  ``sweeps``/``multirun`` for the study), no two jobs share one, and a run with overrides beyond
+  ``experiment``/``controller`` never lands in ``results/runs/<experiment>-<controller>`` (the stage's ``name_run``
+  hook renames it ``<run_id>+<hash>``; an explicit ``run_id``/``hydra.run.dir`` naming a pinned paper run with a
+  different config is refused);
+* a lock per output folder (``io.output_lock``); a second writer is refused. Stale temporary files of these outputs
+  are removed, then Hydra runs. ``stage_task`` writes each job aside and swaps it into place when it succeeded.
 """
 from __future__ import annotations
 
+import copy
+import os
 import sys
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import Any, Callable, TypeVar
 
 T = TypeVar("T")
 
 CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
 GROUPS = ("experiment", "controller", "solver", "inertia", "sweep")
+MAIN_CONFIG_PATH = "../../conf"  # the config_path of every @hydra.main in pipeline/stages/
 
 
 def group_choice_errors(argv: list[str], conf_dir: Path = CONF_DIR) -> list[str]:
@@ -33,11 +49,6 @@ def group_choice_errors(argv: list[str], conf_dir: Path = CONF_DIR) -> list[str]
     return errors
 
 
-NO_TASK_FLAGS = ("-m", "--multirun", "--cfg", "-c", "--info", "-i", "--help", "-h", "--hydra-help",
-                 "--shell-completion", "-sc", "-p", "--package", "-cp", "-cn", "-cd", "--experimental-rerun")
-"""Hydra flags after which the arguments are not all overrides, or no single job runs: validation is left to the job."""
-
-
 class TaskStarted:
     flag = False
 
@@ -48,58 +59,279 @@ def _fail(messages: list[str]) -> None:
     sys.exit(2)
 
 
-def prevalidate(argv: list[str], validate: Callable[[dict], None] | None, config_name: str = "config") -> None:
-    """Compose the config as Hydra will and run ``validate`` on it *before* Hydra creates any output folder, so that
-    bad input writes nothing. Skipped for multiruns (each job validates itself)."""
-    if validate is None or any(a in NO_TASK_FLAGS or a.startswith(("--config", "-c")) for a in argv):
-        return
-    from hydra import compose, initialize_config_dir
+def composition_message(exc: BaseException) -> str:
+    """A Hydra/OmegaConf composition error as one line ``key = value: problem (fix)``."""
+    import re
 
-    from ..spec import ConfigError
-    from .config import to_plain
-
-    overrides = [a for a in argv if not a.startswith("-") and not a.startswith("hydra")]
-    try:
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            cfg = compose(config_name=config_name, overrides=overrides)
-    except Exception as exc:  # Hydra/OmegaConf composition errors: keep their message, drop the traceback
-        parts = [str(exc)] + ([str(exc.__cause__)] if exc.__cause__ is not None else [])
-        text = " — ".join(" ".join(p.split()) for p in parts)
-        text = text.split(" reference_type=")[0].replace(" full_key:", "; key:")
-        _fail([text])
-    try:
-        validate(to_plain(cfg))
-    except ConfigError as err:
-        _fail([str(err)])
+    parts = [str(exc)] + ([str(exc.__cause__)] if exc.__cause__ is not None else [])
+    text = " — ".join(" ".join(p.split()) for p in parts)
+    m = re.search(r"Could not override '([^']+)'.*?use \+\S+?=(\S+).*?Key '[^']+' is not in struct", text)
+    if m:
+        return (f"{m.group(1)} = {m.group(2)}: unknown key (the schema is pipeline/stages/config.py; check the "
+                f"spelling, `--cfg job` prints the composed config)")
+    m = re.search(r"Error merging override (\S+?)=(\S+)", text)
+    if m and exc.__cause__ is not None:
+        cause = " ".join(str(exc.__cause__).split("full_key:")[0].split())
+        return f"{m.group(1)} = {m.group(2)}: {cause} (see `--cfg job` for the key's type)"
+    return text.split(" reference_type=")[0].replace(" full_key:", "; key:")
 
 
-def stage_task(cfg, run: Callable[[dict, Path], T]) -> T:
-    """Body of a ``@hydra.main`` task: resolve the config, call ``run(plain_config, output_dir)``; a ``ConfigError``
-    becomes one line on stderr and exit status 2."""
+# ------------------------------------------------------------------------------------------------- planning --
+@dataclass
+class Job:
+    overrides: list[str]
+    cfg: Any  # composed DictConfig with the hydra node
+    plain: dict  # the resolved task config
+    output_dir: Path  # resolved
+
+
+@dataclass
+class Plan:
+    argv: list[str]  # the command line Hydra will run (possibly with run_id=… appended)
+    multirun: bool
+    jobs: list[Job] = field(default_factory=list)
+    results_dir: Path | None = None
+
+
+class Planner:
+    """Hydra's own composition machinery, set up as ``@hydra.main`` would for ``main``; ``compose`` for one job."""
+
+    def __init__(self, main: Callable, args, config_name: str):
+        from hydra._internal.hydra import Hydra
+        from hydra._internal.utils import create_automatic_config_search_path, detect_task_name
+        from hydra.core.global_hydra import GlobalHydra
+        from hydra.core.config_search_path import SearchPathQuery
+
+        calling_file = getattr(sys.modules.get(getattr(main, "__module__", "")), "__file__", None) or __file__
+        self.config_name = args.config_name or config_name
+        search_path = create_automatic_config_search_path(calling_file, None, args.config_path or MAIN_CONFIG_PATH)
+        if args.config_dir is not None:
+            conf_dir = os.path.abspath(args.config_dir)
+            if not os.path.isdir(conf_dir):
+                from ..spec import ConfigError
+
+                raise ConfigError("--config-dir", args.config_dir, "no such folder")
+            search_path.prepend(provider="command-line", path=f"file://{conf_dir}",
+                                anchor=SearchPathQuery(provider="schema"))
+        GlobalHydra.instance().clear()
+        self.hydra = Hydra.create_main_hydra2(task_name=detect_task_name(calling_file, None),
+                                              config_search_path=search_path)
+
+    def compose(self, overrides: list[str], mode):
+        return self.hydra.compose_config(config_name=self.config_name, overrides=list(overrides), run_mode=mode,
+                                         with_log_configuration=False)
+
+    def close(self) -> None:
+        from hydra.core.global_hydra import GlobalHydra
+        from hydra.core.hydra_config import HydraConfig
+
+        GlobalHydra.instance().clear()
+        HydraConfig.instance().cfg = None
+
+
+def task_config(cfg) -> Any:
+    """The composed config without its ``hydra`` node (what the task function receives)."""
+    from omegaconf import open_dict, read_write
+
+    task = copy.deepcopy(cfg)
+    with read_write(task), open_dict(task):
+        if "hydra" in task:
+            del task["hydra"]
+    return task
+
+
+def _job(cfg, overrides: list[str], multirun: bool, num: int) -> Job:
     from hydra.core.hydra_config import HydraConfig
+    from omegaconf import OmegaConf, open_dict, read_write
+
+    from .config import check_interpolations, to_plain
+
+    task = task_config(cfg)
+    check_interpolations(task)
+    with read_write(cfg.hydra), open_dict(cfg.hydra):
+        cfg.hydra.job.num = num
+        cfg.hydra.job.id = f"plan_{num}"
+    HydraConfig.instance().set_config(cfg)
+    if multirun:
+        out = Path(str(OmegaConf.select(cfg, "hydra.sweep.dir"))) / str(OmegaConf.select(cfg, "hydra.sweep.subdir"))
+    else:
+        out = Path(str(OmegaConf.select(cfg, "hydra.run.dir")))
+    return Job(list(overrides), cfg, to_plain(task), Path(os.path.abspath(out)))
+
+
+def plan_jobs(planner: Planner, args, multirun: bool) -> list[Job]:
+    from hydra.types import RunMode
 
     from ..spec import ConfigError
+
+    overrides = list(args.overrides)
+    if not multirun:
+        return [_job(planner.compose(overrides, RunMode.RUN), overrides, False, 0)]
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from omegaconf import OmegaConf
+
+    master = planner.compose(overrides, RunMode.MULTIRUN)
+    target = str(OmegaConf.select(master, "hydra.sweeper._target_") or "")
+    if not target.endswith("BasicSweeper"):
+        raise ConfigError("hydra/sweeper", target, "only Hydra's basic sweeper can be checked before launching",
+                          "use the default sweeper (comma-separated values)")
+    params = [f"{k}={v}" for k, v in (OmegaConf.select(master, "hydra.sweeper.params") or {}).items()]
+    task_overrides = list(OmegaConf.to_container(master.hydra.overrides.task, resolve=False))
+    parsed = OverridesParser.create(config_loader=planner.hydra.config_loader).parse_overrides(params + task_overrides)
+    jobs = []
+    for batch in BasicSweeper.split_arguments(parsed, None):
+        for job_overrides in batch:
+            cfg = planner.hydra.config_loader.load_sweep_config(master, list(job_overrides))
+            jobs.append(_job(cfg, list(job_overrides), True, len(jobs)))
+    return jobs
+
+
+def check_outputs(jobs: list[Job], areas: tuple[str, ...], multirun: bool) -> Path:
+    """Every job's folder lies inside ``<results_dir>/<area>/`` (one results_dir for all jobs), no two share one."""
+    from ..spec import ConfigError
+    from .config import inside, results_dir
+
+    roots = {results_dir(j.plain.get("results_dir")) for j in jobs}
+    if len(roots) != 1:
+        raise ConfigError("results_dir", sorted(map(str, roots)), "one multirun must write into one results_dir",
+                          "run the different results_dir values separately")
+    root = roots.pop()
+    key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
+    seen: dict[Path, list[str]] = {}
+    for j in jobs:
+        resolved = inside(key, j.output_dir, root)
+        if not any(a in resolved.parents and resolved != a for a in (root / area for area in areas)):
+            raise ConfigError(key, str(j.output_dir), f"resolves to {resolved}, outside "
+                              f"{' or '.join(str(root / a) for a in areas)}",
+                              "outputs go below results_dir/" + "|".join(areas))
+        if resolved in seen:
+            raise ConfigError("hydra.sweep.subdir", str(resolved), f"two jobs of this multirun would write the same "
+                              f"folder ({' '.join(seen[resolved])} and {' '.join(j.overrides)})",
+                              "sweep a key that names the folder (see hydra.job.config.override_dirname.exclude_keys)")
+        seen[resolved] = j.overrides
+        j.output_dir = resolved
+    return root
+
+
+# -------------------------------------------------------------------------------------------------- running --
+INFO_ONLY = ("cfg", "help", "hydra_help", "info", "shell_completion")
+
+
+def plan(main: Callable, argv: list[str], validate: Callable[[dict], None] | None, config_name: str,
+         areas: tuple[str, ...], name_run: Callable | None = None) -> Plan | None:
+    """Compose and check every job of this command line (see the module docstring); None when Hydra only prints
+    (``--cfg``, ``--help``, ``--info``). Raises ``ConfigError`` naming the first bad key."""
+    from hydra._internal.utils import get_args_parser
+    from hydra.types import RunMode
+
+    from ..spec import ConfigError
+
+    try:
+        args = get_args_parser().parse_args(argv)
+    except SystemExit:
+        raise ConfigError("arguments", " ".join(argv), "not a valid command line", "see --help") from None
+    if any(getattr(args, a, None) for a in INFO_ONLY):
+        return None
+    planner = Planner(main, args, config_name)
+    try:
+        try:
+            mode = planner.hydra.get_mode(config_name=planner.config_name, overrides=list(args.overrides))
+        except Exception:
+            mode = None
+        multirun = bool(args.multirun) or mode == RunMode.MULTIRUN
+        try:
+            jobs = plan_jobs(planner, args, multirun)
+        except ConfigError:
+            raise
+        except Exception as exc:  # Hydra/OmegaConf composition errors: keep their message, drop the traceback
+            raise _Composition(composition_message(exc)) from None
+        new_argv = list(argv)
+        if name_run is not None and not multirun:
+            extra = name_run(jobs[0], planner)
+            if extra:
+                new_argv += extra
+                args.overrides = list(args.overrides) + extra
+                jobs = plan_jobs(planner, args, multirun)
+        for j in jobs:
+            if validate is not None:
+                validate(j.plain)
+        root = check_outputs(jobs, areas, multirun)
+        return Plan(new_argv, multirun, jobs, root)
+    finally:
+        planner.close()
+
+
+class _Composition(Exception):
+    pass
+
+
+def stage_task(cfg, run: Callable[[dict, Path], T], staged: bool = True) -> T:
+    """Body of a ``@hydra.main`` task: resolve the config, call ``run(plain_config, output_dir)``; a ``ConfigError``
+    becomes one line on stderr and exit status 2.
+
+    With ``staged`` (a run folder), ``run`` writes into a temporary sibling folder, together with the job's
+    ``.hydra/`` (config.yaml, hydra.yaml, overrides.yaml), and the folder replaces Hydra's output folder only when
+    ``run`` returned: a failed or interrupted job leaves the previous result as it was."""
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import OmegaConf
+
+    from ..spec import ConfigError
+    from . import io
     from .config import to_plain
 
     TaskStarted.flag = True
     plain = to_plain(cfg)
+    out = Path(HydraConfig.get().runtime.output_dir)
     try:
-        return run(plain, Path(HydraConfig.get().runtime.output_dir))
+        if not staged:
+            return run(plain, out)
+        with io.staged_dir(out) as tmp:
+            hydra_cfg = HydraConfig.instance().cfg
+            for fname, node in (("config.yaml", cfg), ("hydra.yaml", hydra_cfg),
+                                ("overrides.yaml", hydra_cfg.hydra.overrides.task)):
+                io.write_text(tmp / ".hydra" / fname, OmegaConf.to_yaml(node))
+            return run(plain, tmp)
     except ConfigError as err:
         _fail([str(err)])
+    finally:
+        if out.is_dir() and not any(out.iterdir()):
+            out.rmdir()  # Hydra created it for a job that wrote nothing
 
 
 def run_hydra(main: Callable[[], None], argv: list[str] | None = None,
-              validate: Callable[[dict], None] | None = None, config_name: str = "config") -> None:
-    """Run a ``@hydra.main`` function; exit 2 on bad group names or composition errors, with Hydra's message."""
-    argv = sys.argv[1:] if argv is None else argv
-    errors = group_choice_errors(argv)
-    if errors:
-        _fail(errors)
-    prevalidate(argv, validate, config_name)
+              validate: Callable[[dict], None] | None = None, config_name: str = "config",
+              areas: tuple[str, ...] = ("runs", "multirun"), name_run: Callable | None = None) -> None:
+    """Run a ``@hydra.main`` function after every check of ``plan`` passed; exit 2 with one line otherwise."""
+    from ..spec import ConfigError
+    from . import io
+
+    argv = sys.argv[1:] if argv is None else list(argv)
+    TaskStarted.flag = False
+    if not any(a.startswith(("-cp", "--config-path", "-cd", "--config-dir", "-cn", "--config-name")) for a in argv):
+        errors = group_choice_errors(argv)
+        if errors:
+            _fail(errors)
     try:
-        main()
-    except SystemExit as exc:
-        if exc.code not in (0, None) and not TaskStarted.flag:
-            sys.exit(2)
-        raise
+        p = plan(main, argv, validate, config_name, areas, name_run)
+    except ConfigError as err:
+        _fail([str(err)])
+    except _Composition as err:
+        _fail([str(err)])
+    if p is None:
+        return main()
+    outs = [j.output_dir for j in p.jobs]
+    try:
+        with io.output_lock(p.results_dir, *outs):
+            for out in outs:
+                io.remove_stale(out.parent, [out.name])
+                io.remove_stale(out)
+            sys.argv = [sys.argv[0] if sys.argv else "pipeline", *p.argv]
+            try:
+                main()
+            except SystemExit as exc:
+                if exc.code not in (0, None) and not TaskStarted.flag:
+                    sys.exit(2)
+                raise
+    except io.Locked as err:
+        _fail([str(err)])

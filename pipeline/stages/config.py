@@ -7,7 +7,10 @@ so every check runs here, before a stage writes anything.
 """
 from __future__ import annotations
 
+import dataclasses
+import re
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, List, Mapping, Optional
 
 from hydra.core.config_store import ConfigStore
@@ -15,8 +18,9 @@ from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
 from ..families import FAMILIES, LAWS, VARIANTS
 from ..spec import (
-    POLICIES, SOLVER_METHODS, ConfigError, ControllerSpec, RunSpec, SolverSpec, SweepGridSpec, SweepSpec, choice,
-    finite_number, names, positive, positive_int, vector,
+    MAX_GAIN, MAX_GRID_POINTS, MAX_STATE, MAX_SOLVER_STEPS, MAX_SWEEP_BYTES, MAX_SWEEP_HORIZON, POLICIES,
+    SOLVER_METHODS, SWEEP_BYTES_PER_ROW, ConfigError, ControllerSpec, RunSpec, SolverSpec, SweepGridSpec, SweepSpec,
+    bounded, choice, finite_number, known_keys, name, names, numbers_within, positive, positive_int, vector,
 )
 
 
@@ -56,6 +60,68 @@ class RunConfig:
     progress: bool = True
 
 
+def schema_errors(plain: Mapping, schema: type = RunConfig, prefix: str = "") -> None:
+    """Refuse keys the schema does not know (``+foo=1``, ``+controller.Kp=2``): Hydra lets ``+key=value`` add keys
+    even to a struct config. Fields typed ``Any`` (experiment, inertia) are checked by their family's parser."""
+    fields = {f.name: f for f in dataclasses.fields(schema)}
+    known_keys(prefix, plain, tuple(fields))
+    for key, f in fields.items():
+        sub = plain.get(key) if isinstance(plain, Mapping) else None
+        ftype = f.default_factory if f.default_factory is not dataclasses.MISSING else None
+        if ftype is not None and dataclasses.is_dataclass(ftype) and isinstance(sub, Mapping):
+            schema_errors(sub, ftype, f"{prefix}.{key}" if prefix else key)
+
+
+_RESOLVER = re.compile(r"\$\{\s*[A-Za-z_][\w.]*\s*:")
+
+
+def check_interpolations(cfg: Any, prefix: str = "") -> None:
+    """OmegaConf interpolations in the task config: only references to other keys (``${experiment.name}``) that
+    resolve. Resolvers (``${oc.env:HOME}``, ``${oc.decode:…}``, …) read the environment or evaluate text and are
+    refused; an interpolation that does not resolve is refused naming its key."""
+    if isinstance(cfg, DictConfig):
+        items = [(str(k), k) for k in cfg.keys()]
+    elif isinstance(cfg, ListConfig):
+        items = [(f"[{i}]", i) for i in range(len(cfg))]
+    else:
+        return
+    for label, k in items:
+        key = f"{prefix}.{label}" if prefix and not label.startswith("[") else f"{prefix}{label}"
+        node = cfg._get_node(k)
+        if OmegaConf.is_interpolation(cfg, k):
+            raw = node._value()
+            if isinstance(raw, str) and _RESOLVER.search(raw):
+                raise ConfigError(key, raw, "resolver interpolations are not accepted in a run config (they read the "
+                                  "environment or evaluate text)", "give the value itself")
+            try:
+                cfg[k]
+            except Exception as exc:  # OmegaConf's InterpolationKeyError, InterpolationValidationError, …
+                msg = " ".join(str(exc).split("full_key:")[0].split())
+                raise ConfigError(key, raw, f"interpolation does not resolve: {msg}", "give the value itself") from None
+            continue
+        if isinstance(node, (DictConfig, ListConfig)):
+            check_interpolations(node, key)
+
+
+def results_dir(value: Any, key: str = "results_dir") -> Path:
+    """A non-empty folder that is not the filesystem root (relative to the working directory or absolute)."""
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(key, value, "must be a non-empty folder name", f"set {key}=results")
+    path = Path(value).resolve()
+    if path == Path(path.anchor):
+        raise ConfigError(key, value, "resolves to the filesystem root", f"set {key}=<a folder>, e.g. results")
+    return path
+
+
+def inside(key: str, path: Any, root: Path) -> Path:
+    """``path`` resolved, checked to lie inside ``root`` (an output never escapes results_dir)."""
+    resolved = Path(str(path)).resolve()
+    if resolved == root or root not in resolved.parents:
+        raise ConfigError(key, str(path), f"resolves to {resolved}, outside results_dir {root}",
+                          "keep every output below results_dir")
+    return resolved
+
+
 def register_schema() -> None:
     ConfigStore.instance().store(name="base_config", node=RunConfig)
 
@@ -88,7 +154,7 @@ def controller_spec(node: Mapping) -> ControllerSpec:
     variant = str(node.get("variant", "exact"))
     if law == "agat":
         variant = choice("controller.variant", variant, VARIANTS)
-    kp = positive("controller.kp", node.get("kp"))
+    kp = bounded("controller.kp", positive("controller.kp", node.get("kp")), MAX_GAIN, "gain limit")
     raw_f = node.get("f_diss")
     if isinstance(raw_f, (list, tuple)):
         f_diss: Any = vector("controller.f_diss", raw_f, len(raw_f))
@@ -96,6 +162,9 @@ def controller_spec(node: Mapping) -> ControllerSpec:
     else:
         f_diss = finite_number("controller.f_diss", raw_f)
         worst = f_diss
+    for i, v in enumerate(f_diss if isinstance(f_diss, tuple) else (f_diss,)):
+        bounded(f"controller.f_diss[{i}]" if isinstance(f_diss, tuple) else "controller.f_diss", v, MAX_GAIN,
+                "gain limit")
     if worst > 0:
         raise ConfigError(
             "controller.f_diss", raw_f, "not dissipative: ⟨F_diss v, v⟩ ≤ 0 needs F_diss ≤ 0", "use a value ≤ 0"
@@ -104,6 +173,8 @@ def controller_spec(node: Mapping) -> ControllerSpec:
     p_t = vector("controller.p", p, 3) if p is not None else None
     if p_t is not None and min(p_t) <= 0:
         raise ConfigError("controller.p", p, "P must be positive definite (all diagonal entries > 0)")
+    for i, v in enumerate(p_t or ()):
+        bounded(f"controller.p[{i}]", v, MAX_GAIN, "gain limit")
     return ControllerSpec(
         name=str(node.get("name")),
         law=law,
@@ -119,14 +190,28 @@ def run_spec(cfg: Any) -> RunSpec:
     """Composed config (DictConfig or plain dict) → ``RunSpec``. Raises ``ConfigError`` on any bad value, including
     the family's own checks (experiment, inertia, gains)."""
     plain = to_plain(cfg)
+    schema_errors(plain)
     exp = plain.get("experiment")
     if not isinstance(exp, Mapping):
         raise ConfigError("experiment", exp, "no experiment selected", "pass experiment=<name>, see conf/experiment/")
     family = choice("experiment.manifold", exp.get("manifold"), tuple(FAMILIES))
+    run_id = name("run_id", plain.get("run_id"))
+    results_dir(plain.get("results_dir"))
+    numbers_within("experiment", exp, MAX_STATE)
+    if plain.get("inertia") is not None:
+        numbers_within("inertia", plain.get("inertia"), MAX_STATE)
     horizon = positive("horizon", plain.get("horizon"))
     output_dt = positive("output_dt", plain.get("output_dt"))
     if output_dt > horizon:
         raise ConfigError("output_dt", output_dt, f"larger than the horizon {horizon}", "choose output_dt ≤ horizon")
+    points = horizon / output_dt + 1
+    if not points <= MAX_GRID_POINTS:
+        raise ConfigError("output_dt", output_dt, f"the output grid over horizon {horizon:g} s would need {points:.3g} "
+                          f"points (limit {MAX_GRID_POINTS:.0e})", f"choose output_dt ≥ {horizon / MAX_GRID_POINTS:.3g}")
+    solver = solver_spec(plain.get("solver") or {})
+    if not solver.max_step * MAX_SOLVER_STEPS >= horizon:
+        raise ConfigError("solver.max_step", solver.max_step, f"would force more than {MAX_SOLVER_STEPS:.0e} steps over "
+                          f"the horizon {horizon:g} s", f"choose solver.max_step ≥ {horizon / MAX_SOLVER_STEPS:.3g}")
     controller = controller_spec(plain.get("controller") or {})
     fam = FAMILIES[family]
     if controller.law not in fam.LAWS:
@@ -135,11 +220,11 @@ def run_spec(cfg: Any) -> RunSpec:
             f"choose one of the controllers with law in {fam.LAWS}",
         )
     return RunSpec(
-        run_id=str(plain.get("run_id")),
+        run_id=run_id,
         family=family,
         experiment=fam.parse_experiment(exp),
         controller=controller,
-        solver=solver_spec(plain.get("solver") or {}),
+        solver=solver,
         horizon=horizon,
         output_dt=output_dt,
         initial_state_policy=choice("initial_state_policy", plain.get("initial_state_policy"), POLICIES),
@@ -148,16 +233,37 @@ def run_spec(cfg: Any) -> RunSpec:
     )
 
 
+SWEEP_KEYS = tuple(f.name for f in dataclasses.fields(SweepSpec))
+GRID_KEYS = tuple(f.name for f in dataclasses.fields(SweepGridSpec))
+STUDY_KEYS = ("sweep", "results_dir", "progress")
+
+
 def sweep_spec(node: Mapping) -> SweepSpec:
     """The ``sweep`` config node → ``SweepSpec`` (raises ``ConfigError`` naming the key)."""
     node = to_plain(node) or {}
+    if not isinstance(node, Mapping):
+        raise ConfigError("sweep", node, "expected a study config", "pass sweep=<name>, see conf/sweep/")
+    known_keys("sweep", node, SWEEP_KEYS)
     grid = node.get("grid")
     grid_spec = None
     if grid:
+        if not isinstance(grid, Mapping):
+            raise ConfigError("sweep.grid", grid, "expected {laws, kp, f_diss, n} or null", "or set sweep.grid=null")
+        known_keys("sweep.grid", grid, GRID_KEYS)
+
+        def gains(key, check):
+            raw = grid.get(key)
+            if raw is None:
+                return ()
+            if isinstance(raw, (str, bytes)) or not hasattr(raw, "__len__"):
+                raise ConfigError(f"sweep.grid.{key}", raw, "expected a list of numbers", f"set sweep.grid.{key}=[…]")
+            return tuple(bounded(f"sweep.grid.{key}[{i}]", check(f"sweep.grid.{key}[{i}]", v), MAX_GAIN, "gain limit")
+                         for i, v in enumerate(raw))
+
         grid_spec = SweepGridSpec(
             laws=names("sweep.grid.laws", grid.get("laws")),
-            kp=tuple(positive(f"sweep.grid.kp[{i}]", v) for i, v in enumerate(grid.get("kp") or [])),
-            f_diss=tuple(finite_number(f"sweep.grid.f_diss[{i}]", v) for i, v in enumerate(grid.get("f_diss") or [])),
+            kp=gains("kp", positive),
+            f_diss=gains("f_diss", finite_number),
             n=positive_int("sweep.grid.n", grid.get("n")),
         )
         if not grid_spec.kp or not grid_spec.f_diss:
@@ -165,14 +271,16 @@ def sweep_spec(node: Mapping) -> SweepSpec:
         if max(grid_spec.f_diss) > 0:
             raise ConfigError("sweep.grid.f_diss", list(grid_spec.f_diss), "not dissipative (needs every value ≤ 0)")
     max_steps = node.get("max_steps")
-    return SweepSpec(
-        name=str(node.get("name")),
-        experiment=str(node.get("experiment")),
-        laws=names("sweep.laws", node.get("laws")),
+    spec = SweepSpec(
+        name=name("sweep.name", node.get("name")),
+        experiment=name("sweep.experiment", node.get("experiment")),
+        laws=tuple(name(f"sweep.laws[{i}]", v) for i, v in enumerate(names("sweep.laws", node.get("laws")))),
         n=positive_int("sweep.n", node.get("n")),
         seed=positive_int("sweep.seed", node.get("seed")),
-        velocity_std=positive("sweep.velocity_std", node.get("velocity_std")),
-        horizon=positive("sweep.horizon", node.get("horizon")),
+        velocity_std=bounded("sweep.velocity_std", positive("sweep.velocity_std", node.get("velocity_std")), MAX_STATE,
+                             "state limit"),
+        horizon=bounded("sweep.horizon", positive("sweep.horizon", node.get("horizon")), MAX_SWEEP_HORIZON,
+                        "horizon limit of a basin study"),
         tol=positive("sweep.tol", node.get("tol")),
         method=choice("sweep.method", node.get("method", "dopri5"), ("dopri5", "rk4")),
         rtol=positive("sweep.rtol", node.get("rtol")),
@@ -181,3 +289,19 @@ def sweep_spec(node: Mapping) -> SweepSpec:
         chunk=positive_int("sweep.chunk", node.get("chunk", 20000)),
         grid=grid_spec,
     )
+    rows = spec.n * len(spec.laws)
+    if grid_spec is not None:
+        rows += grid_spec.n * len(grid_spec.laws) * len(grid_spec.kp) * len(grid_spec.f_diss)
+    if rows * SWEEP_BYTES_PER_ROW > MAX_SWEEP_BYTES:
+        key, value = ("sweep.n", spec.n) if spec.n * len(spec.laws) * 2 >= rows else ("sweep.grid.n", grid_spec.n)
+        raise ConfigError(key, value, f"{rows:,} outcome rows × ~{SWEEP_BYTES_PER_ROW} B would exceed the memory limit "
+                          f"of {MAX_SWEEP_BYTES / 2**30:g} GiB",
+                          f"at most {MAX_SWEEP_BYTES // SWEEP_BYTES_PER_ROW:,} rows (initial states × laws, grid included)")
+    return spec
+
+
+def study_checks(plain: Mapping) -> SweepSpec:
+    """The whole composed study config (conf/study.yaml): known keys, results_dir, the sweep spec."""
+    known_keys("", plain, STUDY_KEYS)
+    results_dir(plain.get("results_dir"))
+    return sweep_spec(plain.get("sweep"))

@@ -1,19 +1,73 @@
-"""File writing for the stage scripts: every file is written to a temporary name in the same folder and renamed
-into place (``os.replace`` is atomic on POSIX), so an interrupted run never leaves a half-written output."""
+"""File writing for the stage scripts.
+
+* Every file is written to a temporary name in the same folder and renamed into place (``os.replace`` is atomic on
+  POSIX), so an interrupted run never leaves a half-written output.
+* Temporary files and folders carry this project's own name, ``.agat-tmp-<target name>@<8 random chars>[.tmp]``
+  (``TMP_PREFIX``), and clean-up (``remove_stale``) removes nothing else: an unrelated ``.x.tmp`` is never touched.
+* A run folder is written aside (``staged_dir``: a temporary sibling folder, same filesystem) and swapped into place
+  only when it is complete, so an existing run is replaced only by a run that succeeded.
+* One writer per output folder: ``output_lock`` takes an ``fcntl.flock`` on a lock file in ``<results_dir>/.agat-locks/``;
+  a second writer gets ``Locked`` (the stages turn it into one line and exit status 2).
+"""
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import ctypes.util
+import errno
+import fcntl
+import hashlib
 import json
 import os
+import re
+import shutil
 import tempfile
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
+
+TMP_PREFIX = ".agat-tmp-"
+TMP_SEP = "@"  # never part of a run id or an output name (pipeline.spec.NAME_CHARS), so a prefix match is exact
+LOCK_DIR = ".agat-locks"
+
+
+def tmp_prefix(name: str) -> str:
+    return f"{TMP_PREFIX}{name}{TMP_SEP}"
+
+
+def is_tmp_of(candidate: str, name: str) -> bool:
+    """Whether ``candidate`` is one of this project's temporary names for the output ``name``."""
+    return re.fullmatch(re.escape(tmp_prefix(name)) + r"[a-z0-9_]{8}(\.tmp)?", candidate) is not None
+
+
+def remove_stale(folder: Path | str, names: list[str] | None = None) -> list[Path]:
+    """Remove this project's temporary files and folders in ``folder`` (only those of ``names`` if given; the caller
+    holds the output lock, so no live writer owns them). Anything not named ``.agat-tmp-…@xxxxxxxx[.tmp]`` is kept."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return []
+    removed = []
+    for p in folder.iterdir():
+        if not p.name.startswith(TMP_PREFIX):
+            continue
+        if names is None:
+            ok = re.fullmatch(re.escape(TMP_PREFIX) + r"[^@/]+@[a-z0-9_]{8}(\.tmp)?", p.name) is not None
+        else:
+            ok = any(is_tmp_of(p.name, n) for n in names)
+        if not ok:
+            continue
+        if p.is_dir() and not p.is_symlink():
+            shutil.rmtree(p, ignore_errors=True)
+        else:
+            p.unlink(missing_ok=True)
+        removed.append(p)
+    return removed
 
 
 def atomic_write(path: Path | str, write: Callable[[Path], None]) -> Path:
     """Call ``write(tmp_path)`` then rename tmp → path. The temporary file is removed if ``write`` fails."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=tmp_prefix(path.name), suffix=".tmp", dir=path.parent)
     os.close(fd)
     tmp_path = Path(tmp)
     try:
@@ -24,6 +78,98 @@ def atomic_write(path: Path | str, write: Callable[[Path], None]) -> Path:
         tmp_path.unlink(missing_ok=True)
         raise
     return path
+
+
+# ----------------------------------------------------------------------------------- write aside, swap in --
+_RENAME_EXCHANGE = 2
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Atomically exchange two paths (Linux renameat2 RENAME_EXCHANGE); False where unsupported."""
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        fn = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    AT_FDCWD = -100
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    if fn(AT_FDCWD, os.fsencode(a), AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    if ctypes.get_errno() in (errno.ENOSYS, errno.EINVAL, errno.EOPNOTSUPP, errno.EXDEV):
+        return False
+    raise OSError(ctypes.get_errno(), os.strerror(ctypes.get_errno()), str(a))
+
+
+def swap_into_place(staged: Path, target: Path) -> None:
+    """Make the finished folder ``staged`` the folder ``target``; the previous ``target`` (if any) is removed."""
+    if target.exists() and not target.is_symlink() and target.is_dir():
+        if not _exchange(staged, target):
+            old = Path(tempfile.mkdtemp(prefix=tmp_prefix(target.name), dir=target.parent))
+            os.rmdir(old)
+            os.rename(target, old)
+            os.rename(staged, target)
+            staged = old
+        else:
+            pass  # staged now holds the previous run
+        shutil.rmtree(staged, ignore_errors=True)
+        return
+    if target.is_symlink() or target.exists():
+        target.unlink()
+    os.rename(staged, target)
+
+
+@contextlib.contextmanager
+def staged_dir(target: Path | str) -> Iterator[Path]:
+    """Yield a fresh temporary folder next to ``target``; on success it replaces ``target`` (atomically where the OS
+    can exchange two folders), on any failure it is removed and ``target`` is left as it was."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staged = Path(tempfile.mkdtemp(prefix=tmp_prefix(target.name), dir=target.parent))
+    try:
+        yield staged
+        os.chmod(staged, 0o755)
+        swap_into_place(staged, target)
+    except BaseException:
+        shutil.rmtree(staged, ignore_errors=True)
+        raise
+
+
+def commit_files(staged: Path, target: Path, order: list[str]) -> None:
+    """Move the files ``order`` (the last one marks completion) from ``staged`` into ``target``; the marker of the old
+    result is removed first, so a crash in between never pairs new data with an old marker."""
+    target.mkdir(parents=True, exist_ok=True)
+    (target / order[-1]).unlink(missing_ok=True)
+    for name in order:
+        os.replace(staged / name, target / name)
+
+
+# ------------------------------------------------------------------------------------------------- locking --
+class Locked(RuntimeError):
+    """Another process holds the lock of an output folder."""
+
+
+def lock_path(results_dir: Path | str, out: Path | str) -> Path:
+    out = Path(os.path.abspath(out))
+    digest = hashlib.sha256(str(out).encode()).hexdigest()[:12]
+    return Path(results_dir) / LOCK_DIR / f"{out.name or 'root'}-{digest}.lock"
+
+
+@contextlib.contextmanager
+def output_lock(results_dir: Path | str, *outs: Path | str) -> Iterator[None]:
+    """Hold an exclusive, non-blocking ``flock`` per output folder for the duration; ``Locked`` if another process
+    writes one of them. The lock files live in ``<results_dir>/.agat-locks/`` (not part of any DVC output)."""
+    with contextlib.ExitStack() as stack:
+        for out in outs:
+            path = lock_path(results_dir, out)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            f = stack.enter_context(open(path, "a+"))
+            try:
+                fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise Locked(f"{out}: another process is writing it right now (lock {path}); wait for it to finish "
+                             f"and run again") from None
+            stack.callback(fcntl.flock, f.fileno(), fcntl.LOCK_UN)
+        yield
 
 
 def write_text(path: Path | str, text: str) -> Path:

@@ -1,29 +1,112 @@
-"""The results store as the later stages read it: the list of pinned runs (conf/pipeline.yaml) and one run's files."""
+"""The results store as the later stages read it: the list of pinned runs (conf/pipeline.yaml) and one run's files,
+each checked as it is read — a bad file is named in one line (``BadInput``, exit status 2 in the stages), never a
+traceback.
+
+Paths: the defaults of the later stages are anchored at the repository (``REPO``: the folder holding
+``conf/pipeline.yaml`` next to this package), so ``python -m pipeline.stages.metrics`` started from another folder
+reads and writes the same files ``dvc repro`` does; ``--pipeline``/``--results`` point elsewhere.
+"""
 from __future__ import annotations
 
+import json
+import math
+import sys
 from pathlib import Path
+from typing import Any, Iterable
 
-import pandas as pd
 import yaml
 
 from . import io
 
+REPO = Path(__file__).resolve().parents[2]
+PIPELINE = REPO / "conf" / "pipeline.yaml"
 
-class MissingRun(RuntimeError):
+RUN_COLUMNS = ("t", "error", "u_norm", "drift", "lyapunov")
+"""Columns every trajectory.parquet has (``Family.observables``); the figure makers need their family's too."""
+META_KEYS = {"status": str, "t_end": (int, float), "config_hash": str, "family": str}
+
+
+class BadInput(RuntimeError):
+    """A file a stage reads is missing, unreadable or lacks what the stage needs; the message names it."""
+
+
+class MissingRun(BadInput):
     pass
 
 
-def pipeline_runs(path: Path = Path("conf/pipeline.yaml")) -> list[str]:
+def fail(err: Exception) -> int:
+    print(f"error: {err}", file=sys.stderr)
+    return 2
+
+
+def pipeline_config(path: Path | str | None = None) -> dict:
+    """conf/pipeline.yaml (the repository's unless ``path``), checked to be a mapping with a ``runs`` mapping."""
+    path = Path(path) if path is not None else PIPELINE
+    if not path.is_file():
+        raise BadInput(f"{path}: not found (the list of runs; pass --pipeline <repo>/conf/pipeline.yaml)")
+    try:
+        cfg = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise BadInput(f"{path}: not valid YAML ({' '.join(str(exc).split())[:200]})") from None
+    if not isinstance(cfg, dict) or not isinstance(cfg.get("runs", {}), dict):
+        raise BadInput(f"{path}: expected a mapping with `runs: {{<run_id>: {{experiment, controller}}}}`")
+    return cfg
+
+
+def pipeline_runs(path: Path | str | None = None) -> list[str]:
     """The run ids DVC simulates (``runs:`` in conf/pipeline.yaml), in their listed order."""
-    return list((yaml.safe_load(path.read_text()) or {}).get("runs", {}))
+    return list(pipeline_config(path).get("runs") or {})
 
 
-def load_run(run_dir: Path) -> tuple[dict, pd.DataFrame]:
-    """(meta.json, trajectory.parquet) of a finished run; ``MissingRun`` if either is missing."""
+def read_json_file(path: Path, what: str = "JSON", need: dict | None = None) -> Any:
+    """A JSON file that must exist, parse, and (with ``need``) be an object with those keys of those types."""
+    if not path.is_file():
+        raise BadInput(f"{path}: missing")
+    try:
+        obj = io.read_json(path)
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise BadInput(f"{path}: not valid {what} ({exc})") from None
+    if need is not None:
+        if not isinstance(obj, dict):
+            raise BadInput(f"{path}: expected a JSON object, got {type(obj).__name__}")
+        for key, types in need.items():
+            if key not in obj or not isinstance(obj[key], types) or isinstance(obj[key], bool):
+                raise BadInput(f"{path}: key {key!r} missing or not a {getattr(types, '__name__', types)}")
+    return obj
+
+
+def read_table(path: Path, columns: Iterable[str], min_rows: int = 1):
+    """A parquet file that must be readable, have ``columns`` and at least ``min_rows`` rows."""
+    import pandas as pd
+
+    if not path.is_file():
+        raise BadInput(f"{path}: missing")
+    try:
+        frame = pd.read_parquet(path)
+    except Exception as exc:  # pyarrow raises several types for truncated / random bytes
+        raise BadInput(f"{path}: not a readable parquet file ({type(exc).__name__}: "
+                       f"{' '.join(str(exc).split())[:160]})") from None
+    missing = [c for c in columns if c not in frame.columns]
+    if missing:
+        raise BadInput(f"{path}: column(s) {', '.join(missing)} missing (has {', '.join(map(str, frame.columns))})")
+    if len(frame) < min_rows:
+        raise BadInput(f"{path}: {len(frame)} rows (needs at least {min_rows})")
+    return frame
+
+
+def load_run(run_dir: Path) -> tuple[dict, Any]:
+    """(meta.json, trajectory.parquet) of a finished run, both checked; ``MissingRun`` if either is missing,
+    ``BadInput`` naming the file if it is unreadable or incomplete."""
     meta_path, traj_path = run_dir / "meta.json", run_dir / "trajectory.parquet"
     if not meta_path.exists() or not traj_path.exists():
         raise MissingRun(
             f"{run_dir}: no finished simulation (meta.json / trajectory.parquet missing); "
             f"run `dvc repro` or `python -m pipeline.stages.simulate experiment=… controller=…` first"
         )
-    return io.read_json(meta_path), pd.read_parquet(traj_path)
+    meta = read_json_file(meta_path, need=META_KEYS)
+    if not math.isfinite(float(meta["t_end"])):
+        raise BadInput(f"{meta_path}: t_end = {meta['t_end']!r} is not a finite number")
+    traj = read_table(traj_path, RUN_COLUMNS)
+    if not traj["t"].is_monotonic_increasing:
+        raise BadInput(f"{traj_path}: column t is not increasing")
+    return meta, traj

@@ -5,8 +5,13 @@
     python -m pipeline.stages.simulate -m experiment=s2_run1 controller.kp=1,2,4     # Hydra multirun (a sweep)
 
 Writes into the Hydra output dir (``results/runs/<run_id>/`` for a single run): ``trajectory.parquet`` and, last,
-``meta.json`` (resolved config, status, solver statistics, initial-state corrections, provenance). Bad config values
-end the run with one line on stderr and exit status 2.
+``meta.json`` (resolved config, status, solver statistics, initial-state corrections, provenance). The folder is
+written aside and swapped into place only when the run finished (``cli.stage_task``). Bad config values end the run
+with one line on stderr and exit status 2 before anything is written (``cli.run_hydra``, every job of a multirun).
+
+``results/runs/<experiment>-<controller>/`` holds exactly the run ``experiment=… controller=…`` composes to (the
+pinned paper runs of conf/pipeline.yaml are DVC's): a run with further overrides (``controller.kp=2``,
+``solver=ode45``, …) goes to ``results/runs/<experiment>-<controller>+<8 hex digits of its config hash>/``.
 """
 from __future__ import annotations
 
@@ -14,15 +19,18 @@ import sys
 import warnings
 from pathlib import Path
 
+import numpy as np
+
 import hydra
 import pandas as pd
 from omegaconf import DictConfig
 
 from .. import families
-from ..spec import config_hash
+from ..spec import MAX_STATE, ConfigError, config_hash
 from . import io
 from .cli import run_hydra, stage_task
 from .config import run_spec
+from .results import pipeline_config
 from .provenance import provenance
 
 
@@ -30,8 +38,6 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
     """Simulate one run from a resolved config and write its outputs into ``out_dir``. Returns meta."""
     spec = run_spec(cfg_plain)
     (out_dir / "meta.json").unlink(missing_ok=True)  # meta.json marks a finished run: never leave a stale one
-    for stale in out_dir.glob(".*.tmp"):  # temporary files of an interrupted earlier run
-        stale.unlink()
     sim = families.run(spec, progress=progress)
     for message in sim.warnings:
         print(f"warning: {message}", file=sys.stderr)
@@ -54,22 +60,80 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
 
 
 def validate(cfg_plain: dict) -> None:
-    """Every check that can fail before simulating: the typed spec (family checks included) and the initial-state
-    policy."""
+    """Every check that can fail before simulating: the typed spec (family checks and stated limits included) and the
+    initial state under its policy, which must be finite and within ±MAX_STATE (e.g. Ω = 𝕀⁻¹(𝕀Ω) of a nearly
+    singular inertia, or a NaN from projecting an overflowing state)."""
     spec = run_spec(cfg_plain)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        families.FAMILIES[spec.family].initial_state(spec)
+        with np.errstate(all="ignore"):
+            x0, _ = families.FAMILIES[spec.family].initial_state(spec)
+    x0 = np.asarray(x0, dtype=float)
+    if not np.all(np.isfinite(x0)) or np.max(np.abs(x0)) > MAX_STATE:
+        bad = x0[~np.isfinite(x0)] if not np.all(np.isfinite(x0)) else x0[np.argmax(np.abs(x0))]
+        raise ConfigError("experiment", np.atleast_1d(bad).tolist()[:3], f"the initial state is not finite or not "
+                          f"within ±{MAX_STATE:g} after the initial-state policy {spec.initial_state_policy!r}",
+                          "choose smaller initial values (or a better conditioned inertia)")
+
+
+IGNORED = ("progress", "results_dir", "run_id")
+"""Keys that do not change a run's result (and the folder name itself)."""
+
+
+def _essence(plain: dict) -> dict:
+    return {k: v for k, v in plain.items() if k not in IGNORED}
+
+
+def name_run(job, planner) -> list[str]:
+    """The folder of a single run (``cli.plan`` hook): a run whose config differs from what its ``experiment=…
+    controller=…`` composes to gets ``run_id=<experiment>-<controller>+<hash>``; an explicit ``run_id`` or
+    ``hydra.run.dir`` may not name a pinned paper run (conf/pipeline.yaml) with a different config."""
+    from hydra.types import RunMode
+
+    choices = job.cfg.hydra.runtime.choices
+    base_overrides = [f"experiment={choices.get('experiment')}", f"controller={choices.get('controller')}"]
+    from .cli import task_config
+    from .config import to_plain
+
+    base = to_plain(task_config(planner.compose(base_overrides, RunMode.RUN)))
+    explicit = any(o.lstrip("+~").split("=", 1)[0] in ("run_id", "hydra.run.dir") for o in job.overrides)
+    if explicit:
+        root = Path(str(job.plain.get("results_dir"))).resolve()
+        runs = pipeline_config().get("runs") or {}
+        pinned = job.output_dir.parent == root / "runs" and job.output_dir.name in runs
+        if pinned:
+            entry = runs[job.output_dir.name] or {}
+            ref = to_plain(task_config(planner.compose(
+                [f"experiment={entry.get('experiment')}", f"controller={entry.get('controller')}"], RunMode.RUN)))
+            if _essence(ref) != _essence(job.plain):
+                raise ConfigError("run_id", job.output_dir.name, "is a pinned paper run (conf/pipeline.yaml, tracked "
+                                  "by DVC) and this config differs from it", "choose another run_id")
+        return []
+    if _essence(base) == _essence(job.plain):
+        return []
+    return [f"run_id={job.plain['run_id']}+{config_hash(_essence(job.plain))[:8]}"]
+
+
+def summary_line(meta: dict) -> str:
+    """The one line printed after a run; never fails on a short run (e.g. a breakdown at t = 0 has no wall time)."""
+    stats = meta.get("solver_stats") or {}
+    t_end = meta.get("t_end")
+    line = f"{meta.get('run_id')}: {meta.get('status')} at t = " + (f"{t_end:.4g} s" if isinstance(t_end, (int, float))
+                                                                   else "?")
+    if meta.get("reason"):
+        line += f" ({meta['reason']})"
+    return line + f"  [{stats.get('nfev', '?')} rhs evaluations, {stats.get('wall_s', 0.0)} s]"
 
 
 @hydra.main(config_path="../../conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     meta = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, progress=bool(plain.get("progress", True))))
-    line = f"{meta['run_id']}: {meta['status']} at t = {meta['t_end']:.4g} s"
-    if meta["reason"]:
-        line += f" ({meta['reason']})"
-    print(line + f"  [{meta['solver_stats']['nfev']} rhs evaluations, {meta['solver_stats']['wall_s']} s]")
+    print(summary_line(meta))
+
+
+def cli(argv: list[str] | None = None) -> None:
+    run_hydra(main, argv, validate=validate, name_run=name_run)
 
 
 if __name__ == "__main__":
-    run_hydra(main, validate=validate)
+    cli()

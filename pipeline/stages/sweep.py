@@ -7,11 +7,16 @@ batched simulator.
 Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
 (per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance, speed).
 Each law's closed loop comes from exactly the configs a single run uses (experiment + controller), composed with
-Hydra. Bad config values end the stage with one line on stderr and exit status 2.
+Hydra. Bad config values end the stage with one line on stderr and exit status 2, before anything is written
+(``validate``: the study spec with its memory limit, and every law's run spec). Both files are written aside and
+moved into place at the end (summary.json, the marker of a finished study, last); figures/ next to them is another
+stage's output and is left alone.
 """
 from __future__ import annotations
 
+import shutil
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,7 +33,7 @@ from ..sim.batch import BatchSettings, outcome_names, simulate_batch
 from ..spec import ConfigError, RunSpec, SweepSpec, config_hash
 from . import io
 from .cli import run_hydra, stage_task
-from .config import run_spec, sweep_spec, to_plain
+from .config import run_spec, study_checks, sweep_spec, to_plain
 from .provenance import provenance
 
 
@@ -102,20 +107,26 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
                     grid_rows.append({"law": law, "kp": kp, "f_diss": fd, **s["fractions"]["converged"],
                                       "n": g.n, "step_limited": s["step_limited"]})
     table = pd.concat(frames, ignore_index=True)
-    (out_dir / "summary.json").unlink(missing_ok=True)  # summary.json marks a finished study
-    io.write_parquet(out_dir / "outcomes.parquet", table)
     summary = {"name": sweep.name, "family": "/".join(sorted(families)),
                "u_max": caps.pop() if len(caps) == 1 else None,
                "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
                "laws": per_law, "grid": grid_rows, "config": cfg_plain, "config_hash": config_hash(cfg_plain),
                "provenance": provenance()}
-    io.write_json(out_dir / "summary.json", summary)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    staged = Path(tempfile.mkdtemp(prefix=io.tmp_prefix(out_dir.name), dir=out_dir.parent))
+    try:
+        io.write_parquet(staged / "outcomes.parquet", table)
+        io.write_json(staged / "summary.json", summary)
+        io.commit_files(staged, out_dir, ["outcomes.parquet", "summary.json"])  # summary.json marks a finished study
+    finally:
+        shutil.rmtree(staged, ignore_errors=True)
     return summary
 
 
 @hydra.main(config_path="../../conf", config_name="study", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    summary = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, show=bool(plain.get("progress", True))))
+    summary = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, show=bool(plain.get("progress", True))),
+                         staged=False)
     for law, rec in summary["laws"].items():
         parts = ", ".join(f"{k} {v['fraction']:.3f} [{v['wilson95'][0]:.3f}, {v['wilson95'][1]:.3f}]"
                           for k, v in rec["fractions"].items())
@@ -123,9 +134,20 @@ def main(cfg: DictConfig) -> None:
 
 
 def validate(cfg_plain: dict) -> None:
-    """The checks that can fail before any study runs (the typed sweep spec)."""
-    sweep_spec(cfg_plain.get("sweep"))
+    """The checks that can fail before any study runs: known keys, results_dir, the typed sweep spec (limits
+    included), and the run spec of every law and of each grid law at its first cell (family checks included)."""
+    sweep = study_checks(cfg_plain)
+    for law in sweep.laws:
+        law_spec(sweep, law)
+    if sweep.grid is not None:
+        for law in sweep.grid.laws:
+            for kp, fd in ((sweep.grid.kp[0], sweep.grid.f_diss[0]), (max(sweep.grid.kp), min(sweep.grid.f_diss))):
+                law_spec(sweep, law, (f"controller.kp={kp}", f"controller.f_diss={fd}"))
+
+
+def cli(argv: list[str] | None = None) -> None:
+    run_hydra(main, argv, validate=validate, config_name="study", areas=("sweeps", "multirun"))
 
 
 if __name__ == "__main__":
-    run_hydra(main, validate=validate, config_name="study")
+    cli()
