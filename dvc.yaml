@@ -1,5 +1,10 @@
 # The paper's experiments as DVC stages. `dvc repro` (or `make reproduce`) reruns only what changed.
 # The list of runs lives in conf/pipeline.yaml; each run is `python -m pipeline.stages.simulate experiment=… controller=…`.
+# Issue 12: every output is `persist: true` — DVC does not delete it before running the stage. Each stage checks its
+# inputs first and replaces its outputs only when it succeeded (runs are written aside and swapped in), so a failed
+# `dvc repro` (e.g. `dvc repro -s metrics` with runs missing) costs no committed output. Recovery, should an output
+# be lost anyway: `dvc checkout <out>` for the cached ones (runs, outcomes.parquet), `git checkout -- <out>` for the
+# committed ones (metrics, tables, plots, figures, REPORT.md, summary.json).
 vars:
   - conf/pipeline.yaml
 
@@ -22,10 +27,11 @@ stages:
         - conf/solver
         - conf/inertia
       outs:
-        - results/runs/${key}
+        - results/runs/${key}:
+            persist: true
 
   metrics:
-    cmd: python -m pipeline.stages.metrics
+    cmd: python -m pipeline.stages.metrics --prune
     deps:
       - pipeline/stages/metrics.py
       - pipeline/analysis/run_metrics.py
@@ -35,14 +41,17 @@ stages:
     metrics:
       - results/metrics.json:
           cache: false
+          persist: true
     outs:
       - results/tables:
           cache: false
+          persist: true
       - results/plots:
           cache: false
+          persist: true
 
   figures:
-    cmd: python -m pipeline.stages.figures
+    cmd: python -m pipeline.stages.figures --prune
     deps:
       - pipeline/stages/figures.py
       - pipeline/plots
@@ -51,6 +60,7 @@ stages:
     outs:
       - figures:
           cache: false
+          persist: true
 
   # Issue 6: the basin studies at a modest N (listed in conf/pipeline.yaml, configs in conf/sweep/).
   sweep:
@@ -72,10 +82,12 @@ stages:
         - conf/controller
         - conf/inertia
       outs:
-        - results/sweeps/${key}/outcomes.parquet
+        - results/sweeps/${key}/outcomes.parquet:
+            persist: true
       metrics:
         - results/sweeps/${key}/summary.json:
             cache: false
+            persist: true
 
   sweep_figures:
     foreach: ${sweeps}
@@ -89,6 +101,7 @@ stages:
       outs:
         - results/sweeps/${key}/figures:
             cache: false
+            persist: true
 
   report:
     cmd: python -m pipeline.stages.report
@@ -103,6 +116,7 @@ stages:
     outs:
       - results/REPORT.md:
           cache: false
+          persist: true
 
 plots:
   - results/plots:

@@ -308,7 +308,8 @@ def run_hydra(main: Callable[[], None], argv: list[str] | None = None,
 
     argv = sys.argv[1:] if argv is None else list(argv)
     TaskStarted.flag = False
-    if not any(a.startswith(("-cp", "--config-path", "-cd", "--config-dir", "-cn", "--config-name")) for a in argv):
+    if not any(a.startswith(("-cp", "--config-path", "-cd", "--config-dir", "-cn", "--config-name", "hydra.searchpath",
+                             "+hydra.searchpath")) for a in argv):
         errors = group_choice_errors(argv)
         if errors:
             _fail(errors)

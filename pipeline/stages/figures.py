@@ -5,6 +5,10 @@
 Each family's figure module (``pipeline.plots.FIGURES``) says which figures it draws (``figures(run_id, meta, traj)`` per run and, optionally,
 ``group_figures(runs)`` across runs of the same family). A run that stopped early is drawn up to where it ended,
 with a dashed line and its status.
+
+Every run is read and checked and every figure drawn in memory before the first file is written: a bad input is
+named in one line (exit status 2) and figures/ stays as it was (``persist: true`` in dvc.yaml). One writer at a time
+(lock in ``<results>/.agat-locks/``); stale temporary files in figures/ are removed at start.
 """
 from __future__ import annotations
 
@@ -13,32 +17,62 @@ import sys
 from pathlib import Path
 
 from ..plots import FIGURES
-from .io import save_figure
-from .results import MissingRun, load_run, pipeline_runs
+from . import io
+from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
+
+
+def draw(results: Path, pipeline: Path | str) -> list[tuple[str, object]]:
+    """[(file stem, Figure)] of every run and group, drawn in memory; ``BadInput`` names the file that broke it."""
+    import matplotlib
+
+    matplotlib.rcParams["figure.max_open_warning"] = 0
+    loaded: dict[str, dict] = {}
+    paths: dict[str, Path] = {}
+    for run_id in pipeline_runs(pipeline):
+        meta, traj = load_run(results / "runs" / run_id)
+        if meta["family"] not in FIGURES:
+            raise BadInput(f"{results / 'runs' / run_id / 'meta.json'}: family {meta['family']!r} has no figures "
+                           f"(known: {', '.join(FIGURES)})")
+        loaded.setdefault(meta["family"], {})[run_id] = (meta, traj)
+        paths[run_id] = results / "runs" / run_id / "trajectory.parquet"
+    figs = []
+    for family_name, runs in loaded.items():
+        maker = FIGURES[family_name]
+        for run_id, (meta, traj) in runs.items():
+            try:
+                figs += [(f"{run_id}_{name}", fig) for name, fig in maker.figures(run_id, meta, traj).items()]
+            except (KeyError, ValueError, TypeError, IndexError) as exc:
+                raise BadInput(f"{paths[run_id]}: cannot draw its figures ({type(exc).__name__}: {exc})") from None
+        try:
+            figs += list(maker.group_figures(runs).items())
+        except (KeyError, ValueError, TypeError, IndexError) as exc:
+            raise BadInput(f"runs of family {family_name} ({', '.join(runs)}): cannot draw the comparison figures "
+                           f"({type(exc).__name__}: {exc})") from None
+    return figs
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--results", default="results")
-    ap.add_argument("--out", default="figures")
+    ap.add_argument("--results", default=str(REPO / "results"), help="default: <repo>/results")
+    ap.add_argument("--out", default=str(REPO / "figures"), help="default: <repo>/figures")
+    ap.add_argument("--pipeline", default=str(PIPELINE), help="the list of runs (default: <repo>/conf/pipeline.yaml)")
+    ap.add_argument("--prune", action="store_true",
+                    help="remove .pdf/.png files in --out this run did not write (dvc.yaml: figures/ is the stage's)")
     args = ap.parse_args(argv)
     out = Path(args.out)
-    loaded: dict[str, dict] = {}
+    written: list[Path] = []
     try:
-        for run_id in pipeline_runs():
-            meta, traj = load_run(Path(args.results) / "runs" / run_id)
-            loaded.setdefault(meta["family"], {})[run_id] = (meta, traj)
-    except MissingRun as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    written = []
-    for family_name, runs in loaded.items():
-        maker = FIGURES[family_name]
-        for run_id, (meta, traj) in runs.items():
-            for name, fig in maker.figures(run_id, meta, traj).items():
-                written += save_figure(fig, out / f"{run_id}_{name}")
-        for name, fig in maker.group_figures(runs).items():
-            written += save_figure(fig, out / name)
+        figs = draw(Path(args.results), args.pipeline)  # every input checked, every figure drawn, before writing
+        with io.output_lock(args.results, out):
+            io.remove_stale(out)
+            for stem, fig in figs:
+                written += io.save_figure(fig, out / stem)
+            if args.prune:
+                for f in out.iterdir():
+                    if f.suffix in (".pdf", ".png") and f not in set(written):
+                        f.unlink()
+    except (BadInput, io.Locked) as err:
+        return fail(err)
     print(f"wrote {len(written)} files to {out}/")
     return 0
 

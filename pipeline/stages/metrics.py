@@ -2,6 +2,11 @@
 
     python -m pipeline.stages.metrics                      # the runs listed in conf/pipeline.yaml
     python -m pipeline.stages.metrics --runs-dir results/multirun/<sweep> --out results/sweep_<name>   # summarise a sweep
+
+Every input is checked before anything is written (``results.load_run``: meta.json valid with its keys,
+trajectory.parquet readable with its columns and ≥ 1 row); a bad or missing file is named in one line, exit status 2,
+and the previous outputs stay as they were (dvc.yaml marks them ``persist: true`` so DVC does not delete them first).
+One writer at a time (lock in ``<results>/.agat-locks/``).
 """
 from __future__ import annotations
 
@@ -12,9 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.run_metrics import METRIC_KEYS, run_metrics
-from ..plots.tables import to_csv, to_latex, to_markdown
+from ..plots.tables import fmt, to_csv, to_latex, to_markdown
 from . import io
-from .results import MissingRun, load_run, pipeline_runs
+from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
 
 
 PLOT_STEP = 0.01  # s: grid of the small CSV exports behind `dvc plots`
@@ -22,18 +27,28 @@ PLOT_STEP = 0.01  # s: grid of the small CSV exports behind `dvc plots`
 
 def metrics_for(run_dirs: dict[str, Path], plots_dir: Path | None = None) -> dict[str, dict]:
     """Metrics of each run; with ``plots_dir`` also write ``<run>.csv`` (t, error, u_norm every PLOT_STEP s)."""
-    out = {}
+    out, plots = compute(run_dirs, with_plots=plots_dir is not None)
+    for run_id, text in plots.items():
+        io.write_text(plots_dir / f"{run_id}.csv", text)
+    return out
+
+
+def compute(run_dirs: dict[str, Path], with_plots: bool) -> tuple[dict[str, dict], dict[str, str]]:
+    """(metrics per run, plot CSV text per run), in memory: every run is read and checked before anything is
+    written. A NaN or inf in a trajectory is a value like any other (run_metrics skips non-finite samples)."""
+    out, plots = {}, {}
     for run_id, d in run_dirs.items():
         meta, traj = load_run(d)
         cols = {c: traj[c].to_numpy() for c in traj.columns}
-        out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
-        if plots_dir is not None:
+        with np.errstate(all="ignore"):
+            out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
+        if with_plots:
             t = cols["t"]
             stride = max(1, int(round(PLOT_STEP / (t[1] - t[0])))) if t.size > 1 else 1
             idx = np.unique(np.r_[np.arange(0, t.size, stride), t.size - 1])
             rows = [[float(t[i]), float(cols["error"][i]), float(cols["u_norm"][i])] for i in idx]
-            io.write_text(plots_dir / f"{run_id}.csv", to_csv(["t", "error", "u_norm"], rows))
-    return out
+            plots[run_id] = to_csv(["t", "error", "u_norm"], rows)
+    return out, plots
 
 
 def write_table(tables_dir: Path, name: str, header: list, rows: list) -> None:
@@ -67,29 +82,45 @@ def write_so3_effort(metrics: dict[str, dict], tables_dir: Path) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--results", default="results", help="results folder (default: results)")
+    ap.add_argument("--results", default=str(REPO / "results"), help="results folder (default: <repo>/results)")
+    ap.add_argument("--pipeline", default=str(PIPELINE), help="the list of runs (default: <repo>/conf/pipeline.yaml)")
     ap.add_argument("--runs-dir", help="summarise every finished run below this folder (e.g. a multirun sweep)")
     ap.add_argument("--out", help="output folder for metrics.json and tables/ (default: --results)")
+    ap.add_argument("--prune", action="store_true", help="remove files in tables/ and plots/ this run did not write "
+                                                         "(dvc.yaml passes it: those folders are the stage's outputs)")
     args = ap.parse_args(argv)
     results = Path(args.results)
-    if args.runs_dir:
-        root = Path(args.runs_dir)
-        dirs = {str(p.parent.relative_to(root)) or root.name: p.parent for p in sorted(root.rglob("meta.json"))}
-        if not dirs:
-            print(f"error: --runs-dir {root}: no finished run (meta.json) below it", file=sys.stderr)
-            return 2
-    else:
-        dirs = {r: results / "runs" / r for r in pipeline_runs()}
-    out = Path(args.out) if args.out else results
     try:
-        metrics = metrics_for(dirs, plots_dir=None if args.runs_dir else out / "plots")
-    except MissingRun as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    write_outputs(metrics, out / "metrics.json", out / "tables")
-    write_so3_effort(metrics, out / "tables")
+        if args.runs_dir:
+            root = Path(args.runs_dir)
+            dirs = {str(p.parent.relative_to(root)) or root.name: p.parent for p in sorted(root.rglob("meta.json"))
+                    if not any(part.startswith(io.TMP_PREFIX) for part in p.relative_to(root).parts)}
+            if not dirs:
+                raise BadInput(f"--runs-dir {root}: no finished run (meta.json) below it")
+        else:
+            dirs = {r: results / "runs" / r for r in pipeline_runs(args.pipeline)}
+            if not dirs:
+                raise BadInput(f"{args.pipeline}: lists no runs")
+        out = Path(args.out) if args.out else results
+        metrics, plots = compute(dirs, with_plots=not args.runs_dir)  # every input checked before anything is written
+        with io.output_lock(out, out / "tables", out / "plots"):
+            for folder in (out / "tables", out / "plots"):
+                io.remove_stale(folder)
+            io.remove_stale(out, ["metrics.json"])
+            written = [io.write_text(out / "plots" / f"{run_id}.csv", text) for run_id, text in plots.items()]
+            write_outputs(metrics, out / "metrics.json", out / "tables")
+            write_so3_effort(metrics, out / "tables")
+            if args.prune:
+                keep = set(written) | {out / "tables" / f"{n}.{e}" for n in ("metrics", "so3_effort")
+                                       for e in ("csv", "md", "tex")}
+                for folder in (out / "tables", out / "plots"):
+                    for f in folder.iterdir():
+                        if f.is_file() and f not in keep:
+                            f.unlink()
+    except (BadInput, io.Locked) as err:
+        return fail(err)
     for run, rec in metrics.items():
-        print(f"{run}: {rec['status']}, t_end = {rec['t_end']:.4g} s, u_peak = {rec['u_peak']:.4g}")
+        print(f"{run}: {rec['status']}, t_end = {fmt(rec['t_end'])} s, u_peak = {fmt(rec['u_peak'])}")
     return 0
 
 

@@ -5,6 +5,9 @@
 For every run: its figures, its metrics row and a verdict computed from the metrics; then the tables other stages
 wrote (e.g. the SO(3) control-effort comparison, basin-study summaries), the errata, and the commands that
 regenerate each item. Every number in the report is read from results/ — no sentence about a number is hand-written.
+
+metrics.json must be a JSON object with a complete record for every run of conf/pipeline.yaml, and every meta.json and
+summary.json it reads must be valid: otherwise one line names the file and REPORT.md is left as it was (exit 2).
 """
 from __future__ import annotations
 
@@ -16,7 +19,7 @@ from ..analysis.run_metrics import METRIC_KEYS
 from ..plots.tables import fmt, to_markdown
 from ..sim.batch import OUTCOMES
 from . import io
-from .results import pipeline_runs
+from .results import PIPELINE, REPO, BadInput, fail, pipeline_runs, read_json_file
 
 COLUMNS = [k for k in METRIC_KEYS if k != "config_hash"]
 
@@ -84,8 +87,38 @@ def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path)
     return lines
 
 
+SUMMARY_KEYS = {"laws": dict, "n": int, "seed": int, "config": dict}
+
+
+def check_inputs(results: Path, runs: list[str]) -> dict:
+    """metrics.json with every pinned run's full record; readable meta.json (optional) and summary.json files."""
+    path = results / "metrics.json"
+    metrics = read_json_file(path, need={})
+    missing = [r for r in runs if not isinstance(metrics.get(r), dict)]
+    if missing:
+        raise BadInput(f"{path}: no metrics for {len(missing)} of the {len(runs)} runs of conf/pipeline.yaml "
+                       f"({', '.join(missing[:4])}{', …' if len(missing) > 4 else ''}); run "
+                       f"`python -m pipeline.stages.metrics` (or `dvc repro metrics`)")
+    for r in runs:
+        lacking = [k for k in METRIC_KEYS if k not in metrics[r]]
+        if lacking:
+            raise BadInput(f"{path}: run {r} lacks {', '.join(lacking)}; rerun `python -m pipeline.stages.metrics`")
+        meta = results / "runs" / r / "meta.json"
+        if meta.exists():
+            read_json_file(meta, need={})
+    if (results / "sweeps").exists():
+        for s in sorted((results / "sweeps").glob("*/summary.json")):
+            summary = read_json_file(s, need=SUMMARY_KEYS)
+            for law, rec in summary["laws"].items():
+                fr = rec.get("fractions") if isinstance(rec, dict) else None
+                if not isinstance(fr, dict) or any(not isinstance(fr.get(o), dict) or "wilson95" not in fr[o]
+                                                   for o in OUTCOMES):
+                    raise BadInput(f"{s}: law {law!r} lacks its outcome fractions")
+    return metrics
+
+
 def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) -> str:
-    metrics = io.read_json(results / "metrics.json")
+    metrics = check_inputs(results, runs)
     lines = [
         "# agat — reproduction report",
         "",
@@ -149,17 +182,23 @@ def build_report(results: Path, figures: Path, errata: Path, runs: list[str]) ->
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--results", default="results")
-    ap.add_argument("--figures", default="figures")
-    ap.add_argument("--errata", default="ERRATA.md")
+    ap.add_argument("--results", default=str(REPO / "results"), help="default: <repo>/results")
+    ap.add_argument("--figures", default=str(REPO / "figures"), help="default: <repo>/figures")
+    ap.add_argument("--errata", default=str(REPO / "ERRATA.md"), help="default: <repo>/ERRATA.md")
+    ap.add_argument("--pipeline", default=str(PIPELINE), help="the list of runs (default: <repo>/conf/pipeline.yaml)")
     args = ap.parse_args(argv)
     results = Path(args.results)
     if not (results / "metrics.json").exists():
         print(f"error: {results / 'metrics.json'} does not exist; run `python -m pipeline.stages.metrics` "
               f"(or `dvc repro`) first", file=sys.stderr)
         return 2
-    text = build_report(results, Path(args.figures), Path(args.errata), pipeline_runs())
-    io.write_text(results / "REPORT.md", text)
+    try:
+        text = build_report(results, Path(args.figures), Path(args.errata), pipeline_runs(args.pipeline))
+        with io.output_lock(results, results / "REPORT.md"):
+            io.remove_stale(results, ["REPORT.md"])
+            io.write_text(results / "REPORT.md", text)
+    except (BadInput, io.Locked) as err:
+        return fail(err)
     print(f"wrote {results / 'REPORT.md'}")
     return 0
 

@@ -30,7 +30,7 @@ from ..spec import MAX_STATE, ConfigError, config_hash
 from . import io
 from .cli import run_hydra, stage_task
 from .config import run_spec
-from .results import pipeline_config
+from .results import REPO, pipeline_config
 from .provenance import provenance
 
 
@@ -87,7 +87,8 @@ def _essence(plain: dict) -> dict:
 def name_run(job, planner) -> list[str]:
     """The folder of a single run (``cli.plan`` hook): a run whose config differs from what its ``experiment=…
     controller=…`` composes to gets ``run_id=<experiment>-<controller>+<hash>``; an explicit ``run_id`` or
-    ``hydra.run.dir`` may not name a pinned paper run (conf/pipeline.yaml) with a different config."""
+    ``hydra.run.dir`` may not name a pinned paper run (conf/pipeline.yaml, in the repository's results/runs/, DVC's)
+    with a different config."""
     from hydra.types import RunMode
 
     choices = job.cfg.hydra.runtime.choices
@@ -98,9 +99,8 @@ def name_run(job, planner) -> list[str]:
     base = to_plain(task_config(planner.compose(base_overrides, RunMode.RUN)))
     explicit = any(o.lstrip("+~").split("=", 1)[0] in ("run_id", "hydra.run.dir") for o in job.overrides)
     if explicit:
-        root = Path(str(job.plain.get("results_dir"))).resolve()
         runs = pipeline_config().get("runs") or {}
-        pinned = job.output_dir.parent == root / "runs" and job.output_dir.name in runs
+        pinned = job.output_dir.parent == (REPO / "results" / "runs").resolve() and job.output_dir.name in runs
         if pinned:
             entry = runs[job.output_dir.name] or {}
             ref = to_plain(task_config(planner.compose(

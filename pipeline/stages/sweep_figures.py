@@ -2,6 +2,10 @@
 (each .pdf and .png).
 
     python -m pipeline.stages.sweep_figures --sweep results/sweeps/s2_basin --out results/sweeps/s2_basin/figures
+
+summary.json (valid JSON with name, grid, …) and outcomes.parquet (readable, with the columns the figures need and at
+least one basin row) are checked and every figure drawn in memory before the first file is written; a bad input is
+named in one line, exit status 2. One writer at a time (lock in ``<results>/.agat-locks/``).
 """
 from __future__ import annotations
 
@@ -9,10 +13,36 @@ import argparse
 import sys
 from pathlib import Path
 
-import pandas as pd
-
 from ..plots.basin import basin_figure, grid_figure, peak_u_figure
+from ..spec import ConfigError, name
 from . import io
+from .results import BadInput, fail, read_json_file, read_table
+
+OUTCOME_COLUMNS = ("part", "law", "outcome", "initial_angle", "initial_rel_speed", "peak_u")
+
+
+def draw(d: Path) -> list[tuple[str, object]]:
+    summary = read_json_file(d / "summary.json", need={"name": str, "grid": list})
+    try:
+        study = name("name", summary["name"])
+        laws = [name("grid[].law", r.get("law") if isinstance(r, dict) else None) for r in summary["grid"]]
+        for r in summary["grid"]:
+            for key in ("kp", "f_diss", "fraction"):
+                if not isinstance(r.get(key), (int, float)):
+                    raise ConfigError(f"grid[].{key}", r.get(key), "expected a number")
+    except ConfigError as err:
+        raise BadInput(f"{d / 'summary.json'}: {err}") from None
+    table = read_table(d / "outcomes.parquet", OUTCOME_COLUMNS)
+    basin = table[table["part"] == "basin"]
+    if basin.empty:
+        raise BadInput(f"{d / 'outcomes.parquet'}: no row with part == 'basin'")
+    try:
+        figs = [(f"{study}_basin", basin_figure(basin, summary.get("family", "s2"))),
+                (f"{study}_peak_u", peak_u_figure(basin, summary.get("u_max")))]
+        figs += [(f"{study}_grid_{law}", grid_figure(summary["grid"], law)) for law in dict.fromkeys(laws)]
+    except (KeyError, ValueError, TypeError, IndexError) as exc:
+        raise BadInput(f"{d}: cannot draw the study's figures ({type(exc).__name__}: {exc})") from None
+    return figs
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,14 +55,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {d}: no finished study (summary.json missing); run python -m pipeline.stages.sweep first",
               file=sys.stderr)
         return 2
-    summary = io.read_json(d / "summary.json")
-    table = pd.read_parquet(d / "outcomes.parquet")
-    basin = basin_figure(table[table["part"] == "basin"], summary.get("family", "s2"))
-    written = io.save_figure(basin, out / f"{summary['name']}_basin")
-    written += io.save_figure(peak_u_figure(table[table["part"] == "basin"], summary.get("u_max")),
-                             out / f"{summary['name']}_peak_u")
-    for law in dict.fromkeys(r["law"] for r in summary["grid"]):
-        written += io.save_figure(grid_figure(summary["grid"], law), out / f"{summary['name']}_grid_{law}")
+    written: list[Path] = []
+    try:
+        figs = draw(d)  # inputs checked and figures drawn before anything is written
+        with io.output_lock(d.resolve().parent.parent, out):
+            io.remove_stale(out)
+            for stem, fig in figs:
+                written += io.save_figure(fig, out / stem)
+    except (BadInput, io.Locked) as err:
+        return fail(err)
     print(f"wrote {len(written)} files to {out}/")
     return 0
 
