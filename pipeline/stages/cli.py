@@ -29,7 +29,7 @@ T = TypeVar("T")
 
 CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
 GROUPS = ("experiment", "controller", "solver", "inertia", "sweep")
-MAIN_CONFIG_PATH = "../../conf"  # the config_path of every @hydra.main in pipeline/stages/
+MAIN_CONFIG_PATH = str(CONF_DIR)  # the config_path of every @hydra.main in pipeline/stages/ (absolute: also in-process)
 
 
 def group_choice_errors(argv: list[str], conf_dir: Path = CONF_DIR) -> list[str]:
@@ -65,7 +65,7 @@ def composition_message(exc: BaseException) -> str:
 
     parts = [str(exc)] + ([str(exc.__cause__)] if exc.__cause__ is not None else [])
     text = " — ".join(" ".join(p.split()) for p in parts)
-    m = re.search(r"Could not override '([^']+)'.*?use \+\S+?=(\S+).*?Key '[^']+' is not in struct", text)
+    m = re.search(r"Could not override '([^']+)'.*?use \+\S+?=(\S+).*?Key '[^']+' (?:is )?not in", text)
     if m:
         return (f"{m.group(1)} = {m.group(2)}: unknown key (the schema is pipeline/stages/config.py; check the "
                 f"spelling, `--cfg job` prints the composed config)")
@@ -247,15 +247,20 @@ def plan(main: Callable, argv: list[str], validate: Callable[[dict], None] | Non
         except Exception as exc:  # Hydra/OmegaConf composition errors: keep their message, drop the traceback
             raise _Composition(composition_message(exc)) from None
         new_argv = list(argv)
-        if name_run is not None and not multirun:
-            extra = name_run(jobs[0], planner)
-            if extra:
-                new_argv += extra
-                args.overrides = list(args.overrides) + extra
-                jobs = plan_jobs(planner, args, multirun)
-        for j in jobs:
-            if validate is not None:
-                validate(j.plain)
+        try:
+            if name_run is not None and not multirun:
+                extra = name_run(jobs[0], planner)
+                if extra:
+                    new_argv += extra
+                    args.overrides = list(args.overrides) + extra
+                    jobs = plan_jobs(planner, args, multirun)
+            for j in jobs:
+                if validate is not None:
+                    validate(j.plain)
+        except ConfigError:
+            raise
+        except Exception as exc:  # e.g. a study's law that does not compose
+            raise _Composition(composition_message(exc)) from None
         root = check_outputs(jobs, areas, multirun)
         return Plan(new_argv, multirun, jobs, root)
     finally:

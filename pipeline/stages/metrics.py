@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +41,8 @@ def compute(run_dirs: dict[str, Path], with_plots: bool) -> tuple[dict[str, dict
     for run_id, d in run_dirs.items():
         meta, traj = load_run(d)
         cols = {c: traj[c].to_numpy() for c in traj.columns}
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # e.g. "All-NaN slice" of a trajectory that is all NaN
             out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
         if with_plots:
             t = cols["t"]

@@ -28,7 +28,7 @@ from omegaconf import DictConfig
 from .. import families
 from ..spec import MAX_STATE, ConfigError, config_hash
 from . import io
-from .cli import run_hydra, stage_task
+from .cli import CONF_DIR, run_hydra, stage_task
 from .config import run_spec
 from .results import REPO, pipeline_config
 from .provenance import provenance
@@ -92,7 +92,9 @@ def name_run(job, planner) -> list[str]:
     from hydra.types import RunMode
 
     choices = job.cfg.hydra.runtime.choices
-    base_overrides = [f"experiment={choices.get('experiment')}", f"controller={choices.get('controller')}"]
+    hydra_overrides = [o for o in job.overrides if o.lstrip("+~").startswith("hydra")]  # searchpath, launcher, …
+    base_overrides = [f"experiment={choices.get('experiment')}", f"controller={choices.get('controller')}",
+                      *hydra_overrides]
     from .cli import task_config
     from .config import to_plain
 
@@ -104,7 +106,8 @@ def name_run(job, planner) -> list[str]:
         if pinned:
             entry = runs[job.output_dir.name] or {}
             ref = to_plain(task_config(planner.compose(
-                [f"experiment={entry.get('experiment')}", f"controller={entry.get('controller')}"], RunMode.RUN)))
+                [f"experiment={entry.get('experiment')}", f"controller={entry.get('controller')}", *hydra_overrides],
+                RunMode.RUN)))
             if _essence(ref) != _essence(job.plain):
                 raise ConfigError("run_id", job.output_dir.name, "is a pinned paper run (conf/pipeline.yaml, tracked "
                                   "by DVC) and this config differs from it", "choose another run_id")
@@ -125,7 +128,7 @@ def summary_line(meta: dict) -> str:
     return line + f"  [{stats.get('nfev', '?')} rhs evaluations, {stats.get('wall_s', 0.0)} s]"
 
 
-@hydra.main(config_path="../../conf", config_name="config", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     meta = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, progress=bool(plain.get("progress", True))))
     print(summary_line(meta))

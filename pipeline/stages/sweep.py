@@ -32,7 +32,7 @@ from ..families import FAMILIES
 from ..sim.batch import BatchSettings, outcome_names, simulate_batch
 from ..spec import ConfigError, RunSpec, SweepSpec, config_hash
 from . import io
-from .cli import run_hydra, stage_task
+from .cli import CONF_DIR, run_hydra, stage_task
 from .config import run_spec, study_checks, sweep_spec, to_plain
 from .provenance import provenance
 
@@ -123,7 +123,7 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
     return summary
 
 
-@hydra.main(config_path="../../conf", config_name="study", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="study", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     summary = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, show=bool(plain.get("progress", True))),
                          staged=False)
