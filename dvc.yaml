@@ -62,7 +62,7 @@ stages:
           cache: false
           persist: true
 
-  # Issue 6: the basin studies at a modest N (listed in conf/pipeline.yaml, configs in conf/sweep/).
+  # The basin studies (listed in conf/pipeline.yaml, configs in conf/sweep/).
   sweep:
     foreach: ${sweeps}
     do:
@@ -111,8 +111,10 @@ stages:
       - results/tables
       - figures
       - ERRATA.md
+      - results/runs
       - results/sweeps/s2_basin/summary.json
       - results/sweeps/so3_basin/summary.json
+      - results/sweeps/lissajous_basin/summary.json
     outs:
       - results/REPORT.md:
           cache: false

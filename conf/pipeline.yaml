@@ -18,10 +18,13 @@ runs:
   so3_ic2_alt0p2-agat_lie: {experiment: so3_ic2_alt0p2, controller: agat_lie}
   so3_ic2_alt0p2-bullo_murray: {experiment: so3_ic2_alt0p2, controller: bullo_murray}
 
-# The basin studies (issue 6) run by dvc.yaml (stages sweep, sweep_figures, foreach): a study config in conf/sweep/,
-# and the overrides that keep `make reproduce` fast (the full study: sweep.n=10000).
+# The basin studies run by dvc.yaml (stages sweep, sweep_figures, foreach): a study config in conf/sweep/ and the
+# overrides `make reproduce` uses (n = 1000 initial states per law, run to completion: no step budget). A larger study:
+# python -m pipeline.stages.sweep sweep=<name> sweep.n=<n> (or sharded over machines: README "Basin studies").
 sweeps:
   s2_basin:
-    args: sweep.n=40 sweep.max_steps=20000 sweep.grid.n=8 "sweep.grid.kp=[1.0,10.0]" "sweep.grid.f_diss=[-1.0,-10.0]"
+    args: sweep.n=1000 sweep.max_steps=null sweep.grid.n=50 "sweep.grid.kp=[1.0,10.0]" "sweep.grid.f_diss=[-4.0,-10.0]"
   so3_basin:
-    args: sweep.n=100 sweep.grid.n=20
+    args: sweep.n=1000 sweep.max_steps=null sweep.grid.n=50
+  lissajous_basin:
+    args: sweep.n=300

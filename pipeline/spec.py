@@ -94,6 +94,13 @@ class SweepSpec:
     max_steps: Optional[int]
     chunk: int
     grid: Optional[SweepGridSpec]
+    u_max: Optional[float] = None  # the control cap of every law in the study (None: each controller's own)
+    shard: int = 0  # this job integrates shard ``shard`` of ``shards`` (contiguous blocks of the sampled states)
+    shards: int = 1
+
+    def rows(self, n: int) -> slice:
+        """The sampled states ``[start, stop)`` of n that this shard integrates (all of them when shards = 1)."""
+        return slice(self.shard * n // self.shards, (self.shard + 1) * n // self.shards)
 
 
 # ------------------------------------------------------------------------------------------------- validators --

@@ -4,6 +4,7 @@ Verdict recorded here: the Theorem-1 law (agat_exact) breaks down (|u| reaches u
 (and, in results/metrics.json, from the second at t ≈ 6.44 s), while the Bullo–Murray PD+FF law of Remark 4
 converges from both. The basin study (pipeline.stages.sweep) measures the fractions over sampled initial states.
 """
+import numpy as np
 import pytest
 
 from pipeline.sim.batch import BatchSettings, outcome_names, simulate_batch
@@ -43,3 +44,21 @@ def test_agat_exact_breaks_down_from_sampled_states_by_one_of_two_mechanisms(mak
     bm = make_spec("experiment=s2_run1", "controller=bullo_murray")
     out_bm = simulate_batch(s2.build(bm), x0, BatchSettings(horizon=20.0, rtol=1e-8, atol=1e-10))
     assert list(outcome_names(out_bm["outcome"])) == ["converged"] * 20
+
+
+@pytest.mark.parametrize("controller", ["agat_exact", "bullo_murray"])
+def test_outcome_class_does_not_depend_on_the_cap(make_spec, controller):
+    """The S² basin study caps |u| at 1e4 (conf/sweep/s2_basin.yaml), not at the controllers' 1e6: on 20 sampled states
+    of that study (its seed and velocity spread) every state has the same outcome class at both caps — the cap only
+    decides *when* a spin-up breakdown is declared (θ_b = (L²/u_max)^{1/3}), not *whether*; and a converging run's
+    |u| never comes near either cap."""
+    spec = make_spec("experiment=s2_run1", f"controller={controller}")
+    x0, _ = s2.basin_initial_states(spec, 20240601, 20, 1.0)
+    classes = {}
+    for cap in (1e4, 1e6):
+        out = simulate_batch(s2.build(spec), x0, BatchSettings(horizon=20.0, u_max=cap, rtol=1e-8, atol=1e-10))
+        classes[cap] = list(outcome_names(out["outcome"]))
+        if cap == 1e6:
+            converged = out["outcome"] == 0
+            assert np.all(out["peak_u"][converged] < 1e4)
+    assert classes[1e4] == classes[1e6]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 
 from ..sim.batch import OUTCOMES
 from .run_metrics import settling_time
@@ -50,3 +51,33 @@ def classify_trajectory(t: np.ndarray, error: np.ndarray, status: str, tol: floa
     if status != "ok":
         return "breakdown"
     return "converged" if settling_time(t, error, status, tol) is not None else "not_converged"
+
+
+def _rows(table: pd.DataFrame, **match) -> pd.DataFrame:
+    keep = np.ones(len(table), dtype=bool)
+    for k, v in match.items():
+        keep &= (table[k] == v).to_numpy() if not (isinstance(v, float) and np.isnan(v)) else table[k].isna().to_numpy()
+    return table[keep]
+
+
+def _summary_of(rows: pd.DataFrame) -> dict:
+    codes = rows["outcome"].map({name: i for i, name in enumerate(OUTCOMES)}).to_numpy()
+    return summarise(codes, rows["peak_u"].to_numpy(), rows["t_breakdown"].to_numpy(), rows["step_limited"].to_numpy())
+
+
+def study_summary(table: pd.DataFrame) -> tuple[dict, list[dict]]:
+    """(per-law summaries of the basin part, per-cell rows of the gain grid) from a study's outcomes table alone —
+    so a study integrated in shards and merged has the summary of the study integrated at once. Laws and cells in
+    their order of first appearance; a law's record carries its gains (kp, f_diss of its rows)."""
+    basin = table[table["part"] == "basin"]
+    per_law = {}
+    for law in dict.fromkeys(basin["law"]):
+        rows = basin[basin["law"] == law]
+        per_law[law] = {**_summary_of(rows), "kp": float(rows["kp"].iloc[0]), "f_diss": float(rows["f_diss"].iloc[0])}
+    grid = table[table["part"] == "grid"]
+    cells = []
+    for law, kp, fd in dict.fromkeys(zip(grid["law"], grid["kp"], grid["f_diss"])):
+        s = _summary_of(_rows(grid, law=law, kp=kp, f_diss=fd))
+        cells.append({"law": law, "kp": float(kp), "f_diss": float(fd), **s["fractions"]["converged"], "n": s["n"],
+                      "step_limited": s["step_limited"]})
+    return per_law, cells

@@ -12,6 +12,7 @@ COLORS = {"converged": "tab:green", "breakdown": "tab:red", "not_converged": "ta
 AXIS_LABELS = {  # family → (initial angle, initial relative speed), as computed by the family's basin_initial_states
     "s2": (r"initial angle to the reference [rad]", r"$|\dot\gamma - T\dot\gamma_r|(0)$ [rad/s]"),
     "so3": (r"initial angle of $R_r^\top R$ [rad]", r"$|\Omega - \mathrm{Ad}_{R^{-1}R_r} v_r|(0)$ [rad/s]"),
+    "lissajous": (r"initial arc distance to the reference", r"$|\dot\gamma - \dot\gamma_r|(0)$"),
 }
 
 

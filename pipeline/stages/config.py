@@ -238,6 +238,15 @@ GRID_KEYS = tuple(f.name for f in dataclasses.fields(SweepGridSpec))
 STUDY_KEYS = ("sweep", "results_dir", "progress")
 
 
+def _shard(node: Mapping) -> int:
+    shard, shards = node.get("shard", 0), node.get("shards", 1)
+    if isinstance(shard, bool) or not isinstance(shard, int) or shard < 0:
+        raise ConfigError("sweep.shard", shard, "must be an integer ≥ 0", "set sweep.shard=<i> with 0 ≤ i < sweep.shards")
+    if isinstance(shards, int) and not isinstance(shards, bool) and shard >= shards:
+        raise ConfigError("sweep.shard", shard, f"must be < sweep.shards = {shards}", "shards are numbered 0 … shards − 1")
+    return shard
+
+
 def sweep_spec(node: Mapping) -> SweepSpec:
     """The ``sweep`` config node → ``SweepSpec`` (raises ``ConfigError`` naming the key)."""
     node = to_plain(node) or {}
@@ -288,6 +297,9 @@ def sweep_spec(node: Mapping) -> SweepSpec:
         max_steps=None if max_steps is None else positive_int("sweep.max_steps", max_steps),
         chunk=positive_int("sweep.chunk", node.get("chunk", 20000)),
         grid=grid_spec,
+        u_max=None if node.get("u_max") is None else positive("sweep.u_max", node.get("u_max")),
+        shard=_shard(node),
+        shards=positive_int("sweep.shards", node.get("shards", 1)),
     )
     rows = spec.n * len(spec.laws)
     if grid_spec is not None:

@@ -3,9 +3,15 @@ batched simulator.
 
     python -m pipeline.stages.sweep sweep=s2_basin sweep.n=10000
     python -m pipeline.stages.sweep sweep=s2_basin sweep.grid=null          # skip the gain grid
+    # a study too big for one machine: k shards as a Hydra multirun (joblib here, submitit on SLURM), then merged
+    python -m pipeline.stages.sweep -m hydra/launcher=slurm sweep=s2_basin sweep.n=100000 sweep.shards=4 \
+        sweep.shard=0,1,2,3
+    python -m pipeline.stages.sweep_merge --shards results/multirun/s2_basin --out results/sweeps/s2_basin
 
 Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
-(per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance, speed).
+(per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance). A shard
+(``sweep.shard=i`` of ``sweep.shards=k``) samples all n states from the study's seed and integrates the contiguous
+block i of them; ``sweep_merge`` joins the k shards into the table and summary of the unsharded study.
 Each law's closed loop comes from exactly the configs a single run uses (experiment + controller), composed with
 Hydra. Bad config values end the stage with one line on stderr and exit status 2, before anything is written
 (``validate``: the study spec with its memory limit, and every law's run spec). Both files are written aside and
@@ -27,7 +33,7 @@ from hydra import compose
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from ..analysis.basin import summarise
+from ..analysis.basin import study_summary
 from ..families import FAMILIES
 from ..sim.batch import BatchSettings, outcome_names, simulate_batch
 from ..spec import ConfigError, RunSpec, SweepSpec, config_hash
@@ -40,8 +46,9 @@ from .provenance import provenance
 def law_spec(sweep: SweepSpec, law: str, overrides: tuple[str, ...] = ()) -> RunSpec:
     """The RunSpec of one law in the study: ``experiment=<sweep.experiment> controller=<law>`` + overrides."""
     try:
+        cap = [] if sweep.u_max is None else [f"controller.u_max={sweep.u_max}"]
         cfg = compose("config", overrides=[f"experiment={sweep.experiment}", f"controller={law}",
-                                           f"horizon={sweep.horizon}", *overrides])
+                                           f"horizon={sweep.horizon}", *cap, *overrides])
     except hydra.errors.MissingConfigException as err:
         raise ConfigError("sweep.laws" if law else "sweep.experiment", law, str(err).splitlines()[0]) from None
     return run_spec(to_plain(cfg))
@@ -63,7 +70,6 @@ def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show:
     wall = time.perf_counter() - started
     rate = x0.shape[0] / wall if wall > 0 else float("inf")
     print(f"{label}: {x0.shape[0]} initial states in {wall:.2f} s ({rate:.1f} states/s)", file=sys.stderr)
-    res["_wall_s"] = wall
     return res
 
 
@@ -81,46 +87,59 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.
     return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
 
 
+def _shard_frame(spec: RunSpec, sweep: SweepSpec, n: int, seed: int, label: str, show: bool, part: str,
+                 kp: float, f_diss) -> pd.DataFrame:
+    """Sample all n states (one seed: every shard draws the same n), integrate this shard's block of them."""
+    x0, cols = initial_states(spec, sweep, n, seed)
+    rows = sweep.rows(n)
+    res = run_batch(spec, sweep, x0[rows], label, show)
+    return _frame(res, {k: np.asarray(v)[rows] for k, v in cols.items()}, spec.controller.name, kp, f_diss, part)
+
+
+def study_metadata(sweep: SweepSpec, cfg_plain: dict, families: set, caps: set) -> dict:
+    """The fields of summary.json besides the outcome summaries (the merge of shards writes the same ones)."""
+    return {"name": sweep.name, "family": "/".join(sorted(families)), "u_max": caps.pop() if len(caps) == 1 else None,
+            "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n, "shard": sweep.shard,
+            "shards": sweep.shards, "config": cfg_plain, "config_hash": config_hash(cfg_plain)}
+
+
 def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
     sweep = sweep_spec(cfg_plain.get("sweep"))
-    frames, per_law, grid_rows, families, caps = [], {}, [], set(), set()
+    frames, families, caps = [], set(), set()
+    tag = "" if sweep.shards == 1 else f" [shard {sweep.shard} of {sweep.shards}]"
     for law in sweep.laws:
         spec = law_spec(sweep, law)
         families.add(spec.family)
         caps.add(spec.controller.u_max)
-        x0, cols = initial_states(spec, sweep, sweep.n, sweep.seed)
-        res = run_batch(spec, sweep, x0, f"{sweep.name}/{law}", show)
-        frames.append(_frame(res, cols, law, spec.controller.kp, spec.controller.f_diss, "basin"))
-        per_law[law] = {**summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"]),
-                        "kp": spec.controller.kp, "f_diss": spec.controller.f_diss, "wall_s": res["_wall_s"],
-                        "states_per_s": sweep.n / res["_wall_s"]}
+        frames.append(_shard_frame(spec, sweep, sweep.n, sweep.seed, f"{sweep.name}/{law}{tag}", show, "basin",
+                                   spec.controller.kp, spec.controller.f_diss))
     if sweep.grid is not None:
         g = sweep.grid
         for law in g.laws:
             for kp in g.kp:
                 for fd in g.f_diss:
                     spec = law_spec(sweep, law, (f"controller.kp={kp}", f"controller.f_diss={fd}"))
-                    x0, cols = initial_states(spec, sweep, g.n, sweep.seed + 1)
-                    res = run_batch(spec, sweep, x0, f"{sweep.name}/grid/{law}/kp={kp},f_diss={fd}", show)
-                    frames.append(_frame(res, cols, law, kp, fd, "grid"))
-                    s = summarise(res["outcome"], res["peak_u"], res["t_breakdown"], res["step_limited"])
-                    grid_rows.append({"law": law, "kp": kp, "f_diss": fd, **s["fractions"]["converged"],
-                                      "n": g.n, "step_limited": s["step_limited"]})
+                    frames.append(_shard_frame(spec, sweep, g.n, sweep.seed + 1,
+                                               f"{sweep.name}/grid/{law}/kp={kp},f_diss={fd}{tag}", show, "grid", kp,
+                                               fd))
     table = pd.concat(frames, ignore_index=True)
-    summary = {"name": sweep.name, "family": "/".join(sorted(families)),
-               "u_max": caps.pop() if len(caps) == 1 else None,
-               "seed": sweep.seed, "grid_seed": sweep.seed + 1, "n": sweep.n,
-               "laws": per_law, "grid": grid_rows, "config": cfg_plain, "config_hash": config_hash(cfg_plain),
+    per_law, grid_rows = study_summary(table)
+    summary = {**study_metadata(sweep, cfg_plain, families, caps), "laws": per_law, "grid": grid_rows,
                "provenance": provenance()}
+    write_study(out_dir, table, summary)
+    return summary
+
+
+def write_study(out_dir: Path, table: pd.DataFrame, summary: dict) -> None:
+    """outcomes.parquet and summary.json written aside, then moved in (summary.json last: it marks a finished study)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     staged = Path(tempfile.mkdtemp(prefix=io.tmp_prefix(out_dir.name), dir=out_dir.parent))
     try:
         io.write_parquet(staged / "outcomes.parquet", table)
         io.write_json(staged / "summary.json", summary)
-        io.commit_files(staged, out_dir, ["outcomes.parquet", "summary.json"])  # summary.json marks a finished study
+        io.commit_files(staged, out_dir, ["outcomes.parquet", "summary.json"])
     finally:
         shutil.rmtree(staged, ignore_errors=True)
-    return summary
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="study", version_base="1.3")

@@ -39,3 +39,52 @@ def test_tiny_study_writes_outputs_with_provenance(tmp_path):
         for v in rec["fractions"].values():
             assert v["wilson95"][0] <= v["fraction"] <= v["wilson95"][1]
     assert "states/s" in proc.stderr
+
+
+def test_two_shards_on_submitit_merge_into_the_unsharded_study(tmp_path):
+    """A study split as a Hydra multirun over sweep.shard=0,1 of sweep.shards=2 on the submitit launcher (local mode,
+    the engine behind hydra/launcher=slurm), then sweep_merge: the same outcomes table (row for row, every column)
+    and the same summary (per-law fractions, Wilson intervals, |u| quantiles, the grid) as the study run at once."""
+    common = ["sweep.n=5", "sweep.horizon=1.0", "sweep.laws=[bullo_murray,agat_exact]", "sweep.grid.n=3",
+              "sweep.grid.laws=[bullo_murray]", "sweep.grid.kp=[1.0]", "sweep.grid.f_diss=[-1.0,-4.0]",
+              "progress=false"]
+    whole = subprocess.run([sys.executable, "-m", "pipeline.stages.sweep", *common, f"results_dir={tmp_path / 'a'}"],
+                           cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert whole.returncode == 0, whole.stderr[-2000:]
+    sharded = subprocess.run([sys.executable, "-m", "pipeline.stages.sweep", "-m", "hydra/launcher=submitit_local",
+                              *common, "sweep.shards=2", "sweep.shard=0,1", f"results_dir={tmp_path / 'b'}"],
+                             cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert sharded.returncode == 0, sharded.stderr[-2000:]
+    shard_dirs = sorted(p.parent for p in (tmp_path / "b" / "multirun").rglob("summary.json"))
+    assert len(shard_dirs) == 2
+    merged = subprocess.run([sys.executable, "-m", "pipeline.stages.sweep_merge", "--shards",
+                             str(tmp_path / "b" / "multirun" / "s2_basin"), "--out", str(tmp_path / "merged")],
+                            cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert merged.returncode == 0, merged.stderr[-2000:]
+    a = pd.read_parquet(tmp_path / "a" / "sweeps" / "s2_basin" / "outcomes.parquet")
+    b = pd.read_parquet(tmp_path / "merged" / "outcomes.parquet")
+    parts = [pd.read_parquet(d / "outcomes.parquet") for d in shard_dirs]
+    assert sorted(len(p) for p in parts) == [2 * 2 + 1 * 2, 3 * 2 + 2 * 2]  # 2 laws × 5 → 2 + 3, 2 cells × 3 → 1 + 2
+    pd.testing.assert_frame_equal(a, b)
+    sa = json.loads((tmp_path / "a" / "sweeps" / "s2_basin" / "summary.json").read_text())
+    sb = json.loads((tmp_path / "merged" / "summary.json").read_text())
+    assert sb["merged_from"] == 2 and sb["shards"] == 1
+    for key in ("laws", "grid", "n", "seed", "family", "u_max"):
+        assert sa[key] == sb[key], key
+    drop = lambda cfg: {k: v for k, v in cfg.items() if k != "results_dir"}  # noqa: E731 - the two runs' folders
+    assert drop(sa["config"]) == drop(sb["config"])
+
+
+def test_merge_refuses_an_incomplete_set_of_shards(tmp_path):
+    """One shard of two → one line naming the missing shard, exit 2, nothing written."""
+    run = subprocess.run([sys.executable, "-m", "pipeline.stages.sweep", "sweep.n=4", "sweep.horizon=0.5",
+                          "sweep.grid=null", "sweep.laws=[bullo_murray]", "sweep.shards=2", "sweep.shard=1",
+                          "progress=false", f"results_dir={tmp_path}"], cwd=ROOT, capture_output=True, text=True,
+                         timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    merged = subprocess.run([sys.executable, "-m", "pipeline.stages.sweep_merge", "--shards", str(tmp_path / "sweeps"),
+                             "--out", str(tmp_path / "merged")], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert merged.returncode == 2
+    lines = [ln for ln in merged.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "shards [1] found" in lines[0]
+    assert not (tmp_path / "merged").exists()
