@@ -42,7 +42,8 @@ class BatchSettings:
     rtol: float = 1e-9
     atol: float = 1e-11
     max_step: float = np.inf
-    h_min: float = 0.0
+    h_min: float = 1e-10  # s: a state whose step collapses below this is a breakdown (e.g. a start on the singular
+    #                         set of a law, where the step size stalls near 1e-17 s and the run would never end)
     max_steps: Optional[int] = None
     chunk: int = 512
     threads: Optional[int] = None

@@ -44,8 +44,9 @@ def test_batch_agrees_with_single_run(make_spec, controller, horizon, n):
 
 
 def test_bad_rows_do_not_poison_the_others(make_spec):
-    """A NaN initial state, a state with |u(0)| = ∞ (γ = −γ_r: the BM transport is singular) and a state that breaks
-    down later, mixed into a batch, leave the other rows' summaries bitwise equal to a batch of those rows alone."""
+    """A NaN initial state and a state on the cut locus γ = −γ_r of the BM transport (singular: rounding leaves |u|
+    finite but the step size collapses to ~1e-17 s, below BatchSettings.h_min), mixed into a batch, are breakdowns at
+    once and leave the other rows' summaries bitwise equal to a batch of those rows alone."""
     spec = make_spec("experiment=s2_run1", "controller=bullo_murray", "horizon=3")
     good = _x0(spec, 4, 9)
     nan_row = good[0].copy()
