@@ -16,7 +16,7 @@ S² with the corrected error map. ERRATA.md entries P-*, D-*, L1-* and T1-*.
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from pipeline.control.agat import AgatGains, agat_control, closed_loop_lyapunov, min_norm_tangent_solution
+from pipeline.control.agat_embedded import AgatGains, agat_control, closed_loop_lyapunov, min_norm_tangent_solution
 from pipeline.control.error_maps import S2_ERROR_MAP as EM
 from pipeline.control.navigation import HEIGHT_Z
 from pipeline.families import s2

@@ -9,7 +9,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from pipeline.stages.config import run_spec, to_plain
-from pipeline.control.agat import error_acceleration, error_velocity
+from pipeline.control.agat_embedded import error_acceleration, error_velocity
 from pipeline.families import lissajous as fam
 from pipeline.sim.integrate import simulate
 

@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from pipeline import families
-from pipeline.control.agat import error_acceleration
+from pipeline.control.agat_embedded import error_acceleration
 from pipeline.control.error_maps import S2_ERROR_MAP as EM
 from pipeline.control.navigation import HEIGHT_Z
 from pipeline.families import s2

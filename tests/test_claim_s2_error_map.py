@@ -12,7 +12,7 @@ S2-9.
 import numpy as np
 import pytest
 
-from pipeline.control.agat import AgatGains, agat_control
+from pipeline.control.agat_embedded import AgatGains, agat_control
 from pipeline.control.error_maps import S2_ERROR_MAP as EM
 from pipeline.control.navigation import HEIGHT_Z
 from pipeline.geometry import sphere

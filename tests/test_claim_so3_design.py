@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.control.agat_lie import dpsi
+from pipeline.control.agat_so3 import dpsi
 from pipeline.families import so3 as fam
 from pipeline.geometry import so3
 from pipeline.geometry.rigid_body import angular_acceleration

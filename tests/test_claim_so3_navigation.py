@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.control.agat_lie import dpsi, psi, psi_hessian
+from pipeline.control.agat_so3 import dpsi, psi, psi_hessian
 from pipeline.geometry import so3
 
 P = np.diag([4.0, 4.5, 4.2])
@@ -74,7 +74,7 @@ def test_equal_weights_are_degenerate():
 def test_error_map_and_psi_are_a_compatible_pair():
     """Definition 2 for errmap E(g, h) = h g⁻¹ and ψ = tr(P(I₃ − E)): ψ(E(g, h)) = ψ(E(h, g)) (tr(PEᵀ) = tr(PE) for P
     symmetric) and E(g, g) = I₃, the minimum of ψ; and E(g, h) = I₃ only if g = h (the property Definition 2 omits)."""
-    from pipeline.control.agat_lie import error_map
+    from pipeline.control.agat_so3 import error_map
 
     rng = np.random.default_rng(5)
     for _ in range(50):

@@ -22,7 +22,7 @@ W = K_p (Ψ − Ψ_min) + ½|ė|² has Ẇ = F_diss |ė|² ≤ 0 (``lyapunov``).
 
 Kernels: ``transport_k``, ``transport_rate_k``, ``velocity_error_k``, ``tracking_gradient_k``, ``control_k`` and
 ``lyapunov_k`` work on one state (manifold and error map as kernel codes, ψ by its direction a, as in
-``pipeline.control.agat``); the functions without suffix are their broadcasting batch wrappers.
+``pipeline.control.agat_embedded``); the functions without suffix are their broadcasting batch wrappers.
 
 Shapes: points and vectors ``(..., 3)``, matrices ``(..., 3, 3)``; every function broadcasts over leading axes.
 """
@@ -35,7 +35,7 @@ import numpy as np
 from ..geometry import embedded
 from ..geometry.linalg import dot3, gufunc, kernel, matvec
 from . import error_maps as em_k
-from .agat import AgatGains, _em_code
+from .agat_embedded import AgatGains, _em_code
 from .error_maps import ErrorMap
 from .navigation import LinearNavigation, value_k
 

@@ -25,7 +25,7 @@ import numpy as np
 from ..geometry import embedded, lissajous as liss
 from ..geometry.embedded import MAN_LISSAJOUS
 from ..geometry.linalg import kernel, nanmax2
-from . import agat
+from . import agat_embedded as agat
 from .error_maps import EM_LISSAJOUS
 
 DIM = 6

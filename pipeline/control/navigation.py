@@ -4,7 +4,7 @@ S² uses ψ(x, y, z) = z (a = e_z, section "Navigation function", minimum (0,0,�
 uses ψ = x (a = e_x, minimum (−1,0,0)). Shapes: points ``(..., m)``.
 
 In kernels a linear navigation function is its direction a (a float64 array): ψ(x) = ``value_k(a, x)``, and its
-ambient gradient is a itself (``pipeline.control.agat.agat_u_k`` uses it so).
+ambient gradient is a itself (``pipeline.control.agat_embedded.agat_u_k`` uses it so).
 """
 from __future__ import annotations
 

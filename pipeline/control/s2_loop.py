@@ -26,7 +26,7 @@ import numpy as np
 from ..geometry import sphere
 from ..geometry.embedded import MAN_SPHERE
 from ..geometry.linalg import kernel, nanmax2
-from . import agat, bullo_murray_s2
+from . import agat_embedded as agat, bullo_murray_s2
 from .error_maps import EM_S2
 
 DIM = 12

@@ -39,8 +39,8 @@ import numpy as np
 from ..geometry import so3
 from ..geometry.so3 import jit, load3, load9, store3, store9
 from ..geometry.rigid_body import attitude_rate_k, gyroscopic_k
-from .agat_lie import agat_lie_control_k
-from .bullo_murray import bullo_murray_control_k
+from .agat_so3 import agat_lie_control_k
+from .bullo_murray_so3 import bullo_murray_control_k
 
 DIM = 24
 """State dimension d."""

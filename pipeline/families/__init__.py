@@ -16,7 +16,7 @@ from typing import Any, Callable, Mapping, Protocol, runtime_checkable
 
 import numpy as np
 
-from ..control.agat import VARIANTS
+from ..control.agat_embedded import VARIANTS
 from ..sim.integrate import CompiledLoop, SimResult, simulate
 from ..spec import ControllerSpec, RunSpec
 from . import lissajous, s2, so3

@@ -6,7 +6,7 @@ State layout, shape ``(..., 6)``: x = (γ, γ̇). The reference is analytic (no 
     run 2: γ_r(t) = ψ1(t)     = (cos t, sin 2t, sin 3t),
 with exact derivatives γ̇_r, γ̈_r (chain rule on ψ1).
 System (``geod1``, ``geod2``, ``geodL`` with a control): γ̈ = a_N(γ, γ̇) + u, a_N the Lagrange-multiplier term,
-u ∈ T_γL from Theorem 1 (``thm11``, ``pipeline.control.agat``) with ψ = x and E = eq. ``confige``.
+u ∈ T_γL from Theorem 1 (``thm11``, ``pipeline.control.agat_embedded``) with ψ = x and E = eq. ``confige``.
 
 T_γL is one-dimensional, so the law's linear system P_E d1E P_γ u = b is 1×1 in the unit tangents t_γ, t_E:
 (t_Eᵀ d1E t_γ) u_t = t_Eᵀ b. Where the gain t_Eᵀ d1E t_γ vanishes (E depends on γ only through the angle θ between
@@ -21,7 +21,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ..control.agat import Agat, AgatGains, closed_loop_lyapunov, error_velocity
+from ..control.agat_embedded import Agat, AgatGains, closed_loop_lyapunov, error_velocity
 from ..control.error_maps import LISSAJOUS_ERROR_MAP
 from ..control.navigation import LinearNavigation
 from ..geometry import lissajous as liss, sphere

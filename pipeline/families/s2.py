@@ -15,7 +15,7 @@ from typing import Mapping
 import numpy as np
 
 from ..control import bullo_murray_s2
-from ..control.agat import Agat, AgatGains, error_velocity
+from ..control.agat_embedded import Agat, AgatGains, error_velocity
 from ..control.bullo_murray_s2 import BulloMurrayS2
 from ..control.error_maps import S2_ERROR_MAP
 from ..control.navigation import HEIGHT_Z

@@ -15,9 +15,9 @@ from typing import Mapping
 
 import numpy as np
 
-from ..control import agat_lie, bullo_murray
-from ..control.agat_lie import AgatLie, LieGains
-from ..control.bullo_murray import BulloMurray
+from ..control import agat_so3, bullo_murray_so3
+from ..control.agat_so3 import AgatLie, LieGains
+from ..control.bullo_murray_so3 import BulloMurray
 from ..geometry import so3
 from ..control import closed_loop, so3_loop
 from ..sim.integrate import CompiledLoop
@@ -178,7 +178,7 @@ def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) 
     Rf = R.reshape(n, 9)
     cols = {"sample": np.arange(n), **{f"R0_{i + 1}{j + 1}": Rf[:, 3 * i + j] for i in range(3) for j in range(3)},
             **vector_columns("Omega0", w), "initial_angle": tracking_error(R, Rr),
-            "initial_rel_speed": np.linalg.norm(bullo_murray.velocity_error(R, w, Rr, vr), axis=1)}
+            "initial_rel_speed": np.linalg.norm(bullo_murray_so3.velocity_error(R, w, Rr, vr), axis=1)}
     return x0, cols
 
 
@@ -198,7 +198,7 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
     """
     R, w, Rr, vr = split(x)
     g = spec.gains
-    eta = agat_lie.error_velocity(R, w, vr)
+    eta = agat_so3.error_velocity(R, w, vr)
     cols = {"t": t}
     cols.update(_matrix_columns("R", R))
     cols.update(_matrix_columns("R_ref", Rr))
@@ -208,7 +208,7 @@ def observables(spec: RunSpec, t: np.ndarray, x: np.ndarray, u: np.ndarray, drif
         error=tracking_error(R, Rr),
         u_norm=np.linalg.norm(u, axis=-1),
         lyapunov=law(spec).lyapunov(R, w, Rr, vr),
-        psi_E=agat_lie.psi(g.P, agat_lie.error_map(R, Rr)),
+        psi_E=agat_so3.psi(g.P, agat_so3.error_map(R, Rr)),
         drift=drift,
     )
     return cols

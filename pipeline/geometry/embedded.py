@@ -301,7 +301,7 @@ class EmbeddedManifold:
     """M = h⁻¹(0) ⊂ Rᵐ with h: ``(..., m)`` → ``(..., k)``, Dh: → ``(..., k, m)``, D²h: → ``(..., k, m, m)``.
 
     ``D2h(q)[..., a, i, j] = ∂²h_a/∂q_i∂q_j``. The interface (method names) is the one of
-    ``pipeline.geometry.sphere.Sphere``, so ``control.agat.agat_control`` and ``integrate.simulate`` accept either.
+    ``pipeline.geometry.sphere.Sphere``, so ``control.agat_embedded.agat_control`` and ``integrate.simulate`` accept either.
     h, Dh, D2h are the batch wrappers of the level set's kernels; the methods run the kernels of ``kernel_code``.
     """
 

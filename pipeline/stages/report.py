@@ -377,7 +377,7 @@ def claim_theorem2(metrics: dict, summaries: dict) -> str:
     head = "holds as far as checked" if ok else "not confirmed"
     return (f"**Theorem 2 on SO(3) — {head}.** The law realises the designed error dynamics errdynlie to ≤ 1e-8 along "
             f"the paper's runs (tests/test_claim_so3_design.py::test_proposed_law_obeys_errdynlie) and pointwise "
-            f"(tests/control/test_agat_lie.py::test_law_realises_errdynlie_pointwise); its Lyapunov function "
+            f"(tests/control/test_agat_so3.py::test_law_realises_errdynlie_pointwise); its Lyapunov function "
             + (f"K_pψ(E) + ½⟨η, 𝕀η⟩ never increases between grid points over the {len(runs)} runs " if lyap == 0 else
                f"K_pψ(E) + ½⟨η, 𝕀η⟩ increases by at most {fmt(lyap)} between grid points over the {len(runs)} runs ")
             + f"(metrics lyapunov_max_increase; tests/test_claim_so3_design.py::test_lyapunov_never_increases). Here d1E "

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from pipeline.control import lissajous_loop as LL
-from pipeline.control.agat import error_velocity
+from pipeline.control.agat_embedded import error_velocity
 from pipeline.control.error_maps import LISSAJOUS_ERROR_MAP as EM
 from pipeline.geometry import lissajous as liss
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from pipeline.control import s2_loop
-from pipeline.control.agat import AgatGains, agat_control, error_velocity
+from pipeline.control.agat_embedded import AgatGains, agat_control, error_velocity
 from pipeline.control.bullo_murray_s2 import lyapunov as bm_lyapunov
 from pipeline.control.error_maps import S2_ERROR_MAP as EM
 from pipeline.control.navigation import HEIGHT_Z

@@ -10,9 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from pipeline.control import agat_lie, bullo_murray
+from pipeline.control import agat_so3, bullo_murray_so3
 from pipeline.control import so3_loop as L
-from pipeline.control.agat_lie import LieGains
+from pipeline.control.agat_so3 import LieGains
 from pipeline.geometry import so3
 
 seeds = st.integers(0, 2**32 - 1)
@@ -165,7 +165,7 @@ def test_project_reflection_and_nonfinite():
     assert np.isnan(L.drift(x, params("agat_lie")))
 
 
-@pytest.mark.parametrize("law,lyap", [("agat_lie", agat_lie.lyapunov), ("bullo_murray", bullo_murray.lyapunov)])
+@pytest.mark.parametrize("law,lyap", [("agat_lie", agat_so3.lyapunov), ("bullo_murray", bullo_murray_so3.lyapunov)])
 def test_lyapunov_non_increasing(law, lyap):
     """Each law's own Lyapunov function (K_pψ(R_rRᵀ) + ½⟨η, 𝕀η⟩, resp. K_pψ(R_rᵀR) + ½⟨v_e, 𝕀v_e⟩) never increases
     (up to 1e-9 between grid points) along a 15 s run from a large initial error, and drops by > 100×."""

@@ -43,7 +43,7 @@ import numpy as np
 
 from ..geometry import so3
 from ..geometry.so3 import M3, M_, S_, V3, load3, load9, jit, rows, rows_jit, store3, store9
-from .agat_lie import LieGains, dpsi_k, psi_k
+from .agat_so3 import LieGains, dpsi_k, psi_k
 
 
 @jit

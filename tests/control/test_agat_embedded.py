@@ -3,7 +3,7 @@ the printed variant does not (ERRATA S2-4)."""
 import numpy as np
 import pytest
 
-from pipeline.control.agat import AgatGains, agat_control, error_acceleration, error_velocity
+from pipeline.control.agat_embedded import AgatGains, agat_control, error_acceleration, error_velocity
 from pipeline.control.error_maps import S2_ERROR_MAP as EM
 from pipeline.control.navigation import HEIGHT_Z
 from pipeline.geometry import sphere
@@ -75,7 +75,7 @@ def test_unknown_variant_is_refused():
 
 
 def _pinv_solution(M, b):
-    from pipeline.control.agat import PINV_RCOND
+    from pipeline.control.agat_embedded import PINV_RCOND
 
     return np.einsum("...ij,...j->...i", np.linalg.pinv(M, rcond=PINV_RCOND), b)
 
@@ -85,7 +85,7 @@ def test_min_norm_solution_equals_pseudo_inverse_for_every_rank(rank):
     """min_norm_tangent_solution = M⁺b (numpy's SVD pseudo-inverse, same rcond) to 1e-12 relative, for batches of
     random 3 × 3 matrices of rank 0–3 (rank one: outer products, the fast path M⁺ = Mᵀ/‖M‖²_F), mixed in one batch with
     full-rank rows so both paths run together; and for broadcast (non-batched) input."""
-    from pipeline.control.agat import min_norm_tangent_solution
+    from pipeline.control.agat_embedded import min_norm_tangent_solution
 
     rng = np.random.default_rng(rank)
     n = 500
@@ -105,7 +105,7 @@ def test_min_norm_rank_one_path_holds_on_the_law_matrices():
     """On S² the law's matrix M = P_E d1E P_γ has rank one at random states (all rows take the fast path), the law's
     system (M, b) is the one built from E's tensors here, and the control equals numpy's pseudo-inverse solution
     M⁺b to 1e-12 relative."""
-    from pipeline.control import agat as agat_mod
+    from pipeline.control import agat_embedded as agat_mod
 
     q, v, qr, vr, ar = random_states(300, 4)
     u = agat_control("exact", GAINS, sphere.SPHERE, EM, HEIGHT_Z, q, v, qr, vr, ar)

@@ -1,4 +1,4 @@
-"""Bullo–Murray law (pipeline.control.bullo_murray, eq. 132 corrected): compatibility of the transport, the PD+FF
+"""Bullo–Murray law (pipeline.control.bullo_murray_so3, eq. 132 corrected): compatibility of the transport, the PD+FF
 design (eq:5), its Lyapunov function, and tests that show the two printed forms of eq. 132 are misprints."""
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pipeline.control import bullo_murray as B
-from pipeline.control.agat_lie import LieGains, dpsi, psi
+from pipeline.control import bullo_murray_so3 as B
+from pipeline.control.agat_so3 import LieGains, dpsi, psi
 from pipeline.geometry import so3
 from pipeline.geometry.rigid_body import angular_acceleration
 

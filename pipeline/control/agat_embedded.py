@@ -26,8 +26,9 @@ Two variants, chosen by ``controller.variant``:
     Compared with the paper: eq. ``120`` writes d/dt(d1E γ̇) = d1d1E(γ̇,γ̇) + d2d1E(γ̇_r,γ̇) + d1E(∇^D_γ̇ γ̇), i.e.
     it replaces d1E γ̈ by d1E applied to the *tangential* part u of γ̈ and so drops d1E a_N (d1E does not annihilate
     normal vectors: on S², d1E(γ) = (−c²/s, 0, −c) ≠ 0); with the transport d/dt(d2E γ̇_r) = d1d2E(γ̇, γ̇_r) +
-    d2d2E(γ̇_r, γ̇_r) + d2E γ̈_r the mixed term appears twice in total. Eqs. ``122``/``thm11`` then move the three
-    groups to the right-hand side with signs (−, +, +) where subtraction needs (−, −, −). ERRATA.md lists both.
+    d2d2E(γ̇_r, γ̇_r) + d2E γ̈_r the mixed term appears twice in total. Eq. ``122`` subtracts the three groups
+    correctly (the minus sign stands in front of the whole bracket); ``thm11`` then distributes that sign to the first
+    group only, signs (−, +, +) where subtraction needs (−, −, −). ERRATA.md IV-7, IV-9, IV-10.
 
 ``printed`` — ``thm11`` literally, term by term, with its printed signs:
 

@@ -1,4 +1,4 @@
-"""Theorem 2 law (pipeline.control.agat_lie): ψ and its differential, the error velocity, and the law against its
+"""Theorem 2 law (pipeline.control.agat_so3): ψ and its differential, the error velocity, and the law against its
 design (errdynlie) pointwise, with every derivative computed independently of the law's formulas."""
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pipeline.control import agat_lie as A
+from pipeline.control import agat_so3 as A
 from pipeline.geometry import so3
 from pipeline.geometry.rigid_body import angular_acceleration
 
