@@ -11,7 +11,7 @@ Every family module implements the ``Family`` protocol in full (``tests/families
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Mapping, Protocol, runtime_checkable
 
 import numpy as np
@@ -72,10 +72,23 @@ class Run:
     result: SimResult
     u: np.ndarray
     columns: dict
+    twin: SimResult | None = None
 
 
-def run(spec: RunSpec, progress: bool = False) -> Run:
-    """Simulate ``spec`` in memory: initial state under its policy, closed loop, integration, observables."""
+TWIN_FACTOR = 100.0
+"""The predictability twin of a run integrates it again at a TWIN_FACTOR times tighter rtol and atol."""
+
+
+def twin_solver(solver):
+    """The run's solver with rtol and atol divided by TWIN_FACTOR (rtol not below 100·eps, scipy's floor)."""
+    return replace(solver, rtol=max(solver.rtol / TWIN_FACTOR, 100 * np.finfo(float).eps),
+                   atol=solver.atol / TWIN_FACTOR)
+
+
+def run(spec: RunSpec, progress: bool = False, twin: bool = True) -> Run:
+    """Simulate ``spec`` in memory: initial state under its policy, closed loop, integration, observables; with
+    ``twin`` also the predictability twin (``twin_solver``), whose tracking error on the same grid is the column
+    ``error_twin`` (NaN where the twin has ended): where the two errors part, the run is no longer reproducible."""
     family = FAMILIES[spec.family]
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -85,4 +98,11 @@ def run(spec: RunSpec, progress: bool = False) -> Run:
                       progress=progress, label=spec.run_id)
     u = np.asarray(loop.control(result.t, result.x))
     columns = family.observables(spec, result.t, result.x, u, result.drift)
-    return Run(spec, corrections, tuple(str(w.message) for w in caught), loop, result, u, columns)
+    other = None
+    if twin:
+        other = simulate(loop, x0, spec.horizon, spec.output_dt, twin_solver(spec.solver), spec.controller.u_max)
+        err = np.full(result.t.size, np.nan)
+        k = min(other.t.size, result.t.size)
+        err[:k] = loop.error(other.t[:k], other.x[:k])
+        columns["error_twin"] = err
+    return Run(spec, corrections, tuple(str(w.message) for w in caught), loop, result, u, columns, other)

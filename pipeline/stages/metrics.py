@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.run_metrics import METRIC_KEYS, run_metrics
+from ..analysis.run_metrics import METRIC_KEYS, reproducible, run_metrics
 from ..plots.tables import fmt, to_csv, to_latex, to_markdown
 from . import io
 from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
@@ -59,11 +59,20 @@ def write_table(tables_dir: Path, name: str, header: list, rows: list) -> None:
         io.write_text(tables_dir / f"{name}.{ext}", render(header, rows))
 
 
+NOT_REPRODUCIBLE = " (n.r.)"
+"""Marks a Markdown/LaTeX table cell that depends on a run after its t_predictable (the CSV keeps the plain numbers
+and the t_predictable column)."""
+
+
 def write_outputs(metrics: dict[str, dict], metrics_path: Path, tables_dir: Path) -> None:
     header = ["run"] + [k for k in METRIC_KEYS if k != "config_hash"]
     rows = [[run] + [rec[k] for k in header[1:]] for run, rec in metrics.items()]
+    marked = [[run] + [rec[k] if reproducible(rec, k) or rec[k] is None else f"{fmt(rec[k])}{NOT_REPRODUCIBLE}"
+                       for k in header[1:]] for run, rec in metrics.items()]
     io.write_json(metrics_path, metrics)
-    write_table(tables_dir, "metrics", header, rows)
+    io.write_text(tables_dir / "metrics.csv", to_csv(header, rows))
+    io.write_text(tables_dir / "metrics.md", to_markdown(header, marked))
+    io.write_text(tables_dir / "metrics.tex", to_latex(header, marked))
 
 
 SO3_EFFORT_KEYS = ("status", "error_t20", "t_settle", "u_peak", "u_l2sq", "u_l1")

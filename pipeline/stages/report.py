@@ -22,7 +22,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..analysis.basin import wilson_interval
-from ..analysis.run_metrics import METRIC_KEYS
+from ..analysis.run_metrics import METRIC_KEYS, predictable_until, reproducible
 from ..plots.tables import fmt, to_markdown
 from . import io
 from ..sim.batch import OUTCOMES
@@ -37,28 +37,6 @@ WINDOWS = (1, 2, 5, 10, 20)
 DECADE_FALL = 10.0
 """A run still "converging" at its last window: its error falls by more than this factor per decade of time between
 the last two windows (e.g. by more than 2× from 10 s to 20 s)."""
-
-
-def predictable_until(rec: dict) -> float | None:
-    """``t_predictable`` of a metrics record when it limits the run (key present, a number, before t_end), else None.
-
-    Metrics at later times are not reproducible (issue 15 item 2: the run at a tighter tolerance differs by more than
-    1e-3 rad after t_predictable). A record without the key, or with None, is taken as predictable throughout."""
-    t = rec.get("t_predictable")
-    if t is None or rec.get("t_end") is None or t >= rec["t_end"]:
-        return None
-    return float(t)
-
-
-def reproducible(rec: dict, key: str) -> bool:
-    """False for a metric that depends on the run after ``t_predictable``: error_t{w} with w > t_predictable, and the
-    whole-run quantities (t_settle, u_peak, u_l2sq, u_l1, lyapunov_max_increase, drift_max)."""
-    t = predictable_until(rec)
-    if t is None:
-        return True
-    if key.startswith("error_t"):
-        return float(key[len("error_t"):]) <= t
-    return key in ("status", "t_end", "config_hash", "t_predictable")
 
 
 def cell(rec: dict, key: str) -> str:

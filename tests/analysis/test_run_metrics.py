@@ -1,5 +1,6 @@
 """Metrics of a run (pipeline.analysis) on closed-form signals."""
 import numpy as np
+import pytest
 
 from pipeline.analysis.run_metrics import METRIC_KEYS, error_at, run_metrics, settling_time, trapezoid
 
@@ -38,3 +39,31 @@ def test_metrics_record_has_exactly_the_convention_keys_and_nulls_past_t_end():
     assert abs(rec["u_l2sq"] - (6**3 - 1) / 3) < 1e-3  # ∫₀⁵ (1+t)² dt
     assert abs(rec["lyapunov_max_increase"] - 0.25) < 1e-12
     assert error_at(t, cols["error"], 6.0, 5.0) is None
+
+
+def test_divergence_time_is_the_first_grid_time_the_twins_part():
+    """|error − error_twin| > 1e-3 first at t = 0.3 (closed form: the twin departs linearly from t = 0.2 at slope
+    0.0125, so the gap is 1.25e-4 at 0.21…, 1.25e-3 at 0.3); identical twins → None; a twin that ended earlier parts
+    where it ended."""
+    from pipeline.analysis.run_metrics import divergence_time
+
+    t = np.round(np.arange(0, 1.0001, 0.1), 12)
+    err = np.ones_like(t)
+    twin = err + np.where(t > 0.2, 0.0125 * (t - 0.2), 0.0)  # departs at slope 0.0125: 1.25e-3 at 0.3
+    assert divergence_time(t, err, twin, 1.0) == pytest.approx(0.3)
+    assert divergence_time(t, err, err.copy(), 1.0) is None
+    ended = err.copy()
+    ended[t > 0.55] = np.nan
+    assert divergence_time(t, err, ended, 1.0) == pytest.approx(0.6)
+    assert divergence_time(t, err, ended, 0.5) is None  # the run itself ended before: nothing parted up to t_end
+
+
+def test_metrics_after_t_predictable_are_marked_not_reproducible():
+    """reproducible(): errors at times ≤ t_predictable and the status are; later errors and whole-run norms are not;
+    a record without t_predictable (or with None) is reproducible throughout."""
+    from pipeline.analysis.run_metrics import reproducible
+
+    rec = {"t_end": 20.0, "t_predictable": 5.5}
+    assert reproducible(rec, "error_t5") and reproducible(rec, "status")
+    assert not reproducible(rec, "error_t10") and not reproducible(rec, "u_l2sq") and not reproducible(rec, "u_peak")
+    assert all(reproducible({"t_end": 20.0, "t_predictable": None}, k) for k in ("error_t20", "u_l2sq"))

@@ -13,16 +13,20 @@ from pipeline.stages import report as R
 
 REPO = Path(__file__).resolve().parents[2]
 RESULTS = REPO / "results"
+SNAPSHOT = Path(__file__).resolve().parent / "data" / "results_7f1f525"
+"""The inputs of the claim functions under test: metrics.json and the basin summaries as they were committed at
+7f1f525 (40 S² / 100 SO(3) states per law, the S² study with a step budget), frozen so that the expected verdicts
+follow from these inputs and not from whatever `make reproduce` last wrote."""
 
 
 @pytest.fixture(scope="module")
 def metrics():
-    return json.loads((RESULTS / "metrics.json").read_text())
+    return json.loads((SNAPSHOT / "metrics.json").read_text())
 
 
 @pytest.fixture(scope="module")
 def summaries():
-    return {p.parent.name: json.loads(p.read_text()) for p in sorted((RESULTS / "sweeps").glob("*/summary.json"))}
+    return {p.parent.name: json.loads(p.read_text()) for p in sorted((SNAPSHOT / "sweeps").glob("*/summary.json"))}
 
 
 def test_effort_verdict_follows_the_numbers(metrics):
