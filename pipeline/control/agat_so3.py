@@ -234,35 +234,52 @@ def error_velocity(R: np.ndarray, omega: np.ndarray, v_ref: np.ndarray) -> np.nd
     return out.reshape(lead + V3)
 
 
-def agat_lie_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
-    """The proposed law ``thm2eqn`` (see "(law)" in the module docstring): u = 𝕀⁻¹τ in body coordinates, ``(..., 3)``.
-    Kernel: ``agat_lie_control_k``."""
+def law_on_rows(control_rows, gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
+    """The batch API of an SO(3) law: ``control_rows(kp, P, F, 𝕀, 𝕀⁻¹, R, Ω, R_r, v_r, v̇_r, out)`` (a compiled row loop
+    over its per-state kernel) on states with leading batch axes → u = 𝕀⁻¹τ ``(..., 3)``."""
     I = np.asarray(inertia, dtype=float)
     lead, args = rows((gains.P, M3), (gains.f_diss, M3), (I, M3), (np.linalg.inv(I), M3), (R, M3), (omega, V3),
                       (R_ref, M3), (v_ref, V3), (dv_ref, V3))
     out = np.empty((args[0].shape[0], 3))
-    _control_rows(float(gains.kp), *args, out)
+    control_rows(float(gains.kp), *args, out)
     return out.reshape(lead + V3)
+
+
+def lyapunov_on_rows(lyapunov_rows, gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
+    """The batch API of an SO(3) law's Lyapunov function (``lyapunov_rows(kp, P, 𝕀, R, Ω, R_r, v_r, out)``) → ``(...)``."""
+    lead, args = rows((gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
+    out = np.empty(args[0].shape[0])
+    lyapunov_rows(float(gains.kp), *args, out)
+    return out.reshape(lead)
+
+
+def agat_lie_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
+    """The proposed law ``thm2eqn`` (see "(law)" in the module docstring): u = 𝕀⁻¹τ in body coordinates, ``(..., 3)``.
+    Kernel: ``agat_lie_control_k``."""
+    return law_on_rows(_control_rows, gains, inertia, R, omega, R_ref, v_ref, dv_ref)
 
 
 def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """V = K_p ψ(E) + ½⟨η, 𝕀η⟩ (Lemma ``lem1`` for the error dynamics ``errdynlie``), shape ``(...)``."""
-    lead, args = rows((gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
-    out = np.empty(args[0].shape[0])
-    _lyapunov_rows(float(gains.kp), *args, out)
-    return out.reshape(lead)
+    return lyapunov_on_rows(_lyapunov_rows, gains, inertia, R, omega, R_ref, v_ref)
 
 
 @dataclass(frozen=True)
-class AgatLie:
-    """Theorem 2's law ``thm2eqn`` as a frozen callable: ``law(R, Ω, R_r, v_r, v̇_r)`` → u = 𝕀⁻¹τ ``(..., 3)``."""
+class LieLaw:
+    """An SO(3) law as a frozen callable: ``law(R, Ω, R_r, v_r, v̇_r)`` → u = 𝕀⁻¹τ ``(..., 3)`` and its own
+    ``law.lyapunov(R, Ω, R_r, v_r)`` ``(...)``; a subclass names its two batch functions."""
 
     gains: LieGains
     inertia: np.ndarray  # (3, 3)
+    control_fn = staticmethod(agat_lie_control)
+    lyapunov_fn = staticmethod(lyapunov)
 
     def __call__(self, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
-        return agat_lie_control(self.gains, self.inertia, R, omega, R_ref, v_ref, dv_ref)
+        return self.control_fn(self.gains, self.inertia, R, omega, R_ref, v_ref, dv_ref)
 
     def lyapunov(self, R, omega, R_ref, v_ref) -> np.ndarray:
-        """V = K_p ψ(E) + ½⟨η, 𝕀η⟩ (Lemma ``lem1``), shape ``(...)``."""
-        return lyapunov(self.gains, self.inertia, R, omega, R_ref, v_ref)
+        return self.lyapunov_fn(self.gains, self.inertia, R, omega, R_ref, v_ref)
+
+
+class AgatLie(LieLaw):
+    """Theorem 2's law ``thm2eqn``; its Lyapunov function V = K_p ψ(E) + ½⟨η, 𝕀η⟩ (Lemma ``lem1``)."""

@@ -37,13 +37,11 @@ inertia ``(3, 3)``.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..geometry import so3
 from ..geometry.so3 import M3, M_, S_, V3, load3, load9, jit, rows, rows_jit, store3, store9
-from .agat_so3 import LieGains, dpsi_k, psi_k
+from .agat_so3 import LieGains, LieLaw, dpsi_k, law_on_rows, lyapunov_on_rows, psi_k
 
 
 @jit
@@ -144,32 +142,16 @@ def velocity_error(R, omega, R_ref, v_ref) -> np.ndarray:
 def bullo_murray_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
     """Eq. ``132`` as corrected above ("(132)" in the module docstring): u = 𝕀⁻¹τ, ``(..., 3)``.
     Kernel: ``bullo_murray_control_k``."""
-    I = np.asarray(inertia, dtype=float)
-    lead, args = rows((gains.P, M3), (gains.f_diss, M3), (I, M3), (np.linalg.inv(I), M3), (R, M3), (omega, V3),
-                      (R_ref, M3), (v_ref, V3), (dv_ref, V3))
-    out = np.empty((args[0].shape[0], 3))
-    _control_rows(float(gains.kp), *args, out)
-    return out.reshape(lead + V3)
+    return law_on_rows(_control_rows, gains, inertia, R, omega, R_ref, v_ref, dv_ref)
 
 
 def lyapunov(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩ (Bullo–Murray's error energy), shape ``(...)``."""
-    lead, args = rows((gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
-    out = np.empty(args[0].shape[0])
-    _lyapunov_rows(float(gains.kp), *args, out)
-    return out.reshape(lead)
+    return lyapunov_on_rows(_lyapunov_rows, gains, inertia, R, omega, R_ref, v_ref)
 
 
-@dataclass(frozen=True)
-class BulloMurray:
-    """Eq. ``132`` (corrected) as a frozen callable: ``law(R, Ω, R_r, v_r, v̇_r)`` → u = 𝕀⁻¹τ ``(..., 3)``."""
+class BulloMurray(LieLaw):
+    """Eq. ``132`` (corrected); its Lyapunov function W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩."""
 
-    gains: LieGains
-    inertia: np.ndarray  # (3, 3)
-
-    def __call__(self, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
-        return bullo_murray_control(self.gains, self.inertia, R, omega, R_ref, v_ref, dv_ref)
-
-    def lyapunov(self, R, omega, R_ref, v_ref) -> np.ndarray:
-        """W = K_p ψ(R_rᵀR) + ½⟨v_e, 𝕀 v_e⟩, shape ``(...)``."""
-        return lyapunov(self.gains, self.inertia, R, omega, R_ref, v_ref)
+    control_fn = staticmethod(bullo_murray_control)
+    lyapunov_fn = staticmethod(lyapunov)
