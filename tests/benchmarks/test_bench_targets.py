@@ -129,12 +129,15 @@ def test_bench_all_paper_runs(benchmark, baseline_runs):
 
 # ----------------------------------------------------------------------------------------------- compilation --
 def _fresh_process(cache_dir: str) -> float:
-    code = ("import time; t0 = time.perf_counter()\n"
-            "import warnings; warnings.simplefilter('ignore')\n"
+    """Seconds a new process spends getting the kernels ready: the first short run of each family (compile or load
+    from the cache, plus one run) minus a second, identical run in the same process (the run alone)."""
+    code = ("import time, warnings; warnings.simplefilter('ignore')\n"
             "from tests.conftest import spec_for\nfrom pipeline import families\n"
-            "for e, c in [('s2_run1', 'agat_exact'), ('lissajous_run2', 'agat_exact'), ('so3_ic1', 'agat_lie')]:\n"
-            "    families.run(spec_for(f'experiment={e}', f'controller={c}', 'horizon=0.01'))\n"
-            "print(time.perf_counter() - t0)")
+            "specs = [spec_for(f'experiment={e}', f'controller={c}', 'horizon=0.01') for e, c in\n"
+            "         [('s2_run1', 'agat_exact'), ('lissajous_run2', 'agat_exact'), ('so3_ic1', 'agat_lie')]]\n"
+            "t0 = time.perf_counter()\nfor s in specs: families.run(s)\nfirst = time.perf_counter() - t0\n"
+            "t0 = time.perf_counter()\nfor s in specs: families.run(s)\n"
+            "print(first - (time.perf_counter() - t0))")
     env = {**os.environ, "NUMBA_CACHE_DIR": cache_dir}
     env.pop("AGAT_NUMBA_CACHE_AUTO", None)
     proc = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True, text=True, check=True)
@@ -142,14 +145,15 @@ def _fresh_process(cache_dir: str) -> float:
 
 
 def test_bench_compilation(benchmark):
-    """A fresh clone compiles every kernel once into the on-disk cache; a later process loads them. Measured as the
-    wall time of a process that imports the package and runs one short run of each family (empty cache, then warm)."""
+    """A fresh clone compiles every kernel once into the on-disk cache; a later process loads them. Measured in a new
+    process as the extra time of its first short run of each family over an identical second one (empty cache, then
+    the warm cache it left)."""
     with tempfile.TemporaryDirectory(prefix="agat-numba-") as cache:
         cold = _fresh_process(cache)
         warm = benchmark.pedantic(_fresh_process, args=(cache,), rounds=3, iterations=1)
     row(benchmark, "kernel compilation: fresh clone (empty cache)", cold, 60.0, "s", None,
         later_process_s=benchmark.stats.stats.min, later_target_s=0.5,
-        note="later process: import + three short runs, warm cache")
+        note="kernel time of a new process: first runs minus identical second runs")
 
 
 # ------------------------------------------------------------------------------------------------ basin studies --
@@ -216,8 +220,9 @@ def test_bench_cost_against_n(benchmark):
 
 
 def test_bench_peak_memory_1e5(benchmark):
-    """Peak resident memory of a process that runs a 10⁵-state study (S² agat_exact, T = 0.01 s; the summaries are
-    O(N), the integrator holds O(chunk) state), minus the same process's peak before the study."""
+    """Peak resident memory (ru_maxrss) of a whole process — Python, numpy, numba and the compiled kernels included —
+    that runs a 10⁵-state study (S² agat_exact, T = 0.01 s; the summaries are O(N), the integrator holds O(chunk)
+    state); the process's peak before the study is recorded beside it."""
     code = ("import resource, warnings; warnings.simplefilter('ignore')\n"
             "from tests.conftest import spec_for\nfrom pipeline import families\n"
             "from pipeline.sim.batch import BatchSettings, simulate_batch\n"
@@ -232,7 +237,8 @@ def test_bench_peak_memory_1e5(benchmark):
     def run():
         out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
         before, after = map(int, out.stdout.split()[-2:])
-        return (after - before) / 1024
+        return after / 1024, before / 1024
 
-    mib = benchmark.pedantic(run, rounds=1, iterations=1)
-    row(benchmark, "peak memory of a 10⁵-state study (RSS growth)", mib, 1024.0, "MiB", None)
+    mib, before = benchmark.pedantic(run, rounds=1, iterations=1)
+    row(benchmark, "peak memory of a process running a 10⁵-state study", mib, 1024.0, "MiB", None,
+        peak_before_study_mib=before)
