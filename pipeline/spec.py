@@ -182,7 +182,7 @@ MAX_SWEEP_BYTES = 4 * 2**30
 SWEEP_BYTES_PER_ROW = 1024
 """Bytes per (initial state × law) row: the sampled state (≤ 24 numbers), ~10 outcome fields, the table's copies."""
 MAX_SWEEP_HORIZON = 1e4
-"""sweep.horizon ≤ 1e4 s (2·10⁶ rk4 steps per state at dt = 5 ms; the laws' run specs keep a 1 ms grid below MAX_GRID_POINTS)."""
+"""sweep.horizon ≤ 1e4 s (the laws' run specs keep a 1 ms grid below MAX_GRID_POINTS)."""
 
 NAME_CHARS = "A-Za-z0-9_.+=,-"
 _NAME_RE = re.compile(f"[{NAME_CHARS}]+")
