@@ -61,7 +61,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import so3
-from ..geometry.so3 import M3, M_, S_, V3, jit, load3, load9, rows, rows_jit, store3, store9
+from ..geometry.so3 import M3, M_, S_, V3, jit, load3, load9, on_rows, rows_jit, store3, store9
 from ..geometry.rigid_body import gyroscopic_k
 
 
@@ -193,18 +193,12 @@ def _lyapunov_rows(kp, P, I, R, w, Rr, vr, out):
 
 def psi(P: np.ndarray, E: np.ndarray) -> np.ndarray:
     """ψ(E) = tr(P(I₃ − E)) (Remark 1 of section "AGAT for an SMS on a Lie group"). ``(..., 3, 3)`` → ``(...)``."""
-    lead, (P2, E2) = rows((P, M3), (E, M3))
-    out = np.empty(E2.shape[0])
-    _psi_rows(P2, E2, out)
-    return out.reshape(lead)
+    return on_rows(_psi_rows, (), (P, M3), (E, M3))
 
 
 def dpsi(P: np.ndarray, E: np.ndarray) -> np.ndarray:
     """Body-trivialised differential μ(E) = (T_eL_E)* dψ(E) = vee(PE − EᵀP), ``(..., 3, 3)`` → ``(..., 3)``."""
-    lead, (P2, E2) = rows((P, M3), (E, M3))
-    out = np.empty((E2.shape[0], 3))
-    _dpsi_rows(P2, E2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_dpsi_rows, V3, (P, M3), (E, M3))
 
 
 def psi_hessian(P: np.ndarray, E: np.ndarray) -> np.ndarray:
@@ -212,45 +206,31 @@ def psi_hessian(P: np.ndarray, E: np.ndarray) -> np.ndarray:
 
     d²/ds² ψ(E exp sζ̂) = −tr(PE ζ̂²) and ζ̂² = ζζᵀ − |ζ|² I. At a critical point (PE symmetric) this is the Hessian
     of ψ in exponential coordinates. ``(..., 3, 3)`` → ``(..., 3, 3)``."""
-    lead, (P2, E2) = rows((P, M3), (E, M3))
-    out = np.empty((E2.shape[0], 9))
-    _hessian_rows(P2, E2, out)
-    return out.reshape(lead + M3)
+    return on_rows(_hessian_rows, M3, (P, M3), (E, M3))
 
 
 def error_map(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:
     """E(g, g_r) = g_r g⁻¹ = R_r Rᵀ (``errmap``), ``(..., 3, 3)``."""
-    lead, (R2, Rr2) = rows((R, M3), (R_ref, M3))
-    out = np.empty((R2.shape[0], 9))
-    _error_map_rows(R2, Rr2, out)
-    return out.reshape(lead + M3)
+    return on_rows(_error_map_rows, M3, (R, M3), (R_ref, M3))
 
 
 def error_velocity(R: np.ndarray, omega: np.ndarray, v_ref: np.ndarray) -> np.ndarray:
     """Body velocity of the error trajectory η = vee(E⁻¹Ė) = R(v_r − Ω) (step 1 of the derivation), ``(..., 3)``."""
-    lead, (R2, w2, vr2) = rows((R, M3), (omega, V3), (v_ref, V3))
-    out = np.empty((R2.shape[0], 3))
-    _error_velocity_rows(R2, w2, vr2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_error_velocity_rows, V3, (R, M3), (omega, V3), (v_ref, V3))
 
 
 def law_on_rows(control_rows, gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:
     """The batch API of an SO(3) law: ``control_rows(kp, P, F, 𝕀, 𝕀⁻¹, R, Ω, R_r, v_r, v̇_r, out)`` (a compiled row loop
     over its per-state kernel) on states with leading batch axes → u = 𝕀⁻¹τ ``(..., 3)``."""
     I = np.asarray(inertia, dtype=float)
-    lead, args = rows((gains.P, M3), (gains.f_diss, M3), (I, M3), (np.linalg.inv(I), M3), (R, M3), (omega, V3),
-                      (R_ref, M3), (v_ref, V3), (dv_ref, V3))
-    out = np.empty((args[0].shape[0], 3))
-    control_rows(float(gains.kp), *args, out)
-    return out.reshape(lead + V3)
+    return on_rows(control_rows, V3, (gains.P, M3), (gains.f_diss, M3), (I, M3), (np.linalg.inv(I), M3), (R, M3),
+                   (omega, V3), (R_ref, M3), (v_ref, V3), (dv_ref, V3), scalars=(float(gains.kp),))
 
 
 def lyapunov_on_rows(lyapunov_rows, gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref) -> np.ndarray:
     """The batch API of an SO(3) law's Lyapunov function (``lyapunov_rows(kp, P, 𝕀, R, Ω, R_r, v_r, out)``) → ``(...)``."""
-    lead, args = rows((gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
-    out = np.empty(args[0].shape[0])
-    lyapunov_rows(float(gains.kp), *args, out)
-    return out.reshape(lead)
+    return on_rows(lyapunov_rows, (), (gains.P, M3), (inertia, M3), (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3),
+                   scalars=(float(gains.kp),))
 
 
 def agat_lie_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:

@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import so3
-from ..geometry.so3 import M3, M_, S_, V3, load3, load9, jit, rows, rows_jit, store3, store9
+from ..geometry.so3 import M3, M_, S_, V3, jit, load3, load9, on_rows, rows_jit, store3, store9
 from .agat_so3 import LieGains, LieLaw, dpsi_k, law_on_rows, lyapunov_on_rows, psi_k
 
 
@@ -117,26 +117,17 @@ def _lyapunov_rows(kp, P, I, R, w, Rr, vr, out):
 
 def configuration_error(R: np.ndarray, R_ref: np.ndarray) -> np.ndarray:
     """e = g_r⁻¹ g = R_rᵀ R (the argument of Ψ in ``132``), ``(..., 3, 3)``."""
-    lead, (R2, Rr2) = rows((R, M3), (R_ref, M3))
-    out = np.empty((R2.shape[0], 9))
-    _configuration_error_rows(R2, Rr2, out)
-    return out.reshape(lead + M3)
+    return on_rows(_configuration_error_rows, M3, (R, M3), (R_ref, M3))
 
 
 def transported_reference(R: np.ndarray, R_ref: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Ad_{g⁻¹g_r} v = Rᵀ R_r v (the compatible transport, body coordinates at g), ``(..., 3)``."""
-    lead, (R2, Rr2, v2) = rows((R, M3), (R_ref, M3), (v, V3))
-    out = np.empty((R2.shape[0], 3))
-    _transported_rows(R2, Rr2, v2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_transported_rows, V3, (R, M3), (R_ref, M3), (v, V3))
 
 
 def velocity_error(R, omega, R_ref, v_ref) -> np.ndarray:
     """v_e = Ω − Ad_{g⁻¹g_r} v_r, ``(..., 3)``."""
-    lead, (R2, w2, Rr2, vr2) = rows((R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
-    out = np.empty((R2.shape[0], 3))
-    _velocity_error_rows(R2, w2, Rr2, vr2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_velocity_error_rows, V3, (R, M3), (omega, V3), (R_ref, M3), (v_ref, V3))
 
 
 def bullo_murray_control(gains: LieGains, inertia: np.ndarray, R, omega, R_ref, v_ref, dv_ref) -> np.ndarray:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import so3
-from .so3 import M3, M_, S_, V3, jit, load3, load9, rows, rows_jit, store3, store9
+from .so3 import M3, M_, S_, V3, jit, load3, load9, on_rows, rows_jit, store3, store9
 
 
 @jit
@@ -73,10 +73,7 @@ def _momentum_rows(I, w, out):
 def gyroscopic(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """𝕀^♯ ad*_Ω 𝕀Ω = 𝕀⁻¹((𝕀Ω) × Ω) (``dynliegrp``), shape ``(..., 3)``."""
     I = np.asarray(inertia, dtype=float)
-    lead, (I2, Iinv2, w2) = rows((I, M3), (np.linalg.inv(I), M3), (omega, V3))
-    out = np.empty((w2.shape[0], 3))
-    _gyroscopic_rows(I2, Iinv2, w2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_gyroscopic_rows, V3, (I, M3), (np.linalg.inv(I), M3), (omega, V3))
 
 
 def angular_acceleration(inertia: np.ndarray, omega: np.ndarray, u: np.ndarray | float = 0.0) -> np.ndarray:
@@ -86,15 +83,9 @@ def angular_acceleration(inertia: np.ndarray, omega: np.ndarray, u: np.ndarray |
 
 def energy(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Kinetic energy ½⟨Ω, 𝕀Ω⟩, shape ``(...)``."""
-    lead, (I2, w2) = rows((inertia, M3), (omega, V3))
-    out = np.empty(w2.shape[0])
-    _energy_rows(I2, w2, out)
-    return out.reshape(lead)
+    return on_rows(_energy_rows, (), (inertia, M3), (omega, V3))
 
 
 def momentum_norm(inertia: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """|𝕀Ω| (body angular momentum magnitude), shape ``(...)``."""
-    lead, (I2, w2) = rows((inertia, M3), (omega, V3))
-    out = np.empty(w2.shape[0])
-    _momentum_rows(I2, w2, out)
-    return out.reshape(lead)
+    return on_rows(_momentum_rows, (), (inertia, M3), (omega, V3))

@@ -359,6 +359,17 @@ def rows(*args) -> tuple:
 V3, M3 = (3,), (3, 3)
 
 
+def on_rows(kernel_rows, out_core: tuple, *args, scalars: tuple = ()) -> np.ndarray:
+    """The batch API of a per-state kernel: broadcast ``args`` (``(array, core)`` pairs, as ``rows``), call its compiled
+    row loop ``kernel_rows(*scalars, *flat, out)`` and return ``out`` with shape ``lead + out_core`` (out_core ``()``,
+    ``V3`` or ``M3``)."""
+    lead, flat = rows(*args)
+    n = flat[0].shape[0]
+    out = np.empty((n, int(np.prod(out_core))) if out_core else n)
+    kernel_rows(*scalars, *flat, out)
+    return out.reshape(lead + tuple(out_core))
+
+
 @rows_jit(M_, M_)
 def _hat_rows(w, out):
     for n in range(w.shape[0]):
@@ -425,26 +436,17 @@ def _defect_rows(R, out):
 
 def hat(w: np.ndarray) -> np.ndarray:
     """ω ``(..., 3)`` → ω̂ ``(..., 3, 3)`` with ω̂ v = ω × v."""
-    lead, (w2,) = rows((w, V3))
-    out = np.empty((w2.shape[0], 9))
-    _hat_rows(w2, out)
-    return out.reshape(lead + M3)
+    return on_rows(_hat_rows, M3, (w, V3))
 
 
 def vee(W: np.ndarray) -> np.ndarray:
     """ω̂ ``(..., 3, 3)`` → ω ``(..., 3)``; for a non-skew W, the vee of its skew part (W − Wᵀ)/2."""
-    lead, (W2,) = rows((W, M3))
-    out = np.empty((W2.shape[0], 3))
-    _vee_rows(W2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_vee_rows, V3, (W, M3))
 
 
 def matvec(A: np.ndarray, v: np.ndarray) -> np.ndarray:
     """A v for stacks: ``(..., 3, 3)``, ``(..., 3)`` → ``(..., 3)``."""
-    lead, (A2, v2) = rows((A, M3), (v, V3))
-    out = np.empty((v2.shape[0], 3))
-    _matvec_rows(A2, v2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_matvec_rows, V3, (A, M3), (v, V3))
 
 
 def transpose(A: np.ndarray) -> np.ndarray:
@@ -455,20 +457,14 @@ def exp(w: np.ndarray) -> np.ndarray:
     """Rodrigues: exp(ω̂) = I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂², θ = |ω|. ``(..., 3)`` → ``(..., 3, 3)``.
 
     Series for θ < SMALL_ANGLE (error O(θ⁶) relative)."""
-    lead, (w2,) = rows((w, V3))
-    out = np.empty((w2.shape[0], 9))
-    _exp_rows(w2, out)
-    return out.reshape(lead + M3)
+    return on_rows(_exp_rows, M3, (w, V3))
 
 
 def rotation_angle(R: np.ndarray) -> np.ndarray:
     """θ ∈ [0, π] of a rotation, θ = atan2(|vee(R − Rᵀ)|, tr R − 1) (accurate at 0 and at π). ``(..., 3, 3)`` → ``(...)``.
 
     |vee(R − Rᵀ)| = 2 sin θ and tr R − 1 = 2 cos θ; the atan2 form avoids arccos's loss of accuracy near 0 and π."""
-    lead, (R2,) = rows((R, M3))
-    out = np.empty(R2.shape[0])
-    _angle_rows(R2, out)
-    return out.reshape(lead)
+    return on_rows(_angle_rows, (), (R, M3))
 
 
 def log(R: np.ndarray) -> np.ndarray:
@@ -479,10 +475,7 @@ def log(R: np.ndarray) -> np.ndarray:
     (the column with the largest diagonal entry of k kᵀ), its sign from the skew part, and ω = θ k. At θ = π exactly
     both ±πk are logarithms; the sign convention then is that of the chosen column.
     """
-    lead, (R2,) = rows((R, M3))
-    out = np.empty((R2.shape[0], 3))
-    _log_rows(R2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_log_rows, V3, (R, M3))
 
 
 def Ad(R: np.ndarray) -> np.ndarray:
@@ -492,10 +485,7 @@ def Ad(R: np.ndarray) -> np.ndarray:
 
 def ad(w: np.ndarray, v: np.ndarray) -> np.ndarray:
     """ad_ω ν = [ω, ν] = ω × ν. ``(..., 3)``."""
-    lead, (w2, v2) = rows((w, V3), (v, V3))
-    out = np.empty((w2.shape[0], 3))
-    _cross_rows(w2, v2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_cross_rows, V3, (w, V3), (v, V3))
 
 
 def ad_star(w: np.ndarray, mu: np.ndarray) -> np.ndarray:
@@ -510,10 +500,7 @@ def connection(inertia: np.ndarray, eta: np.ndarray, nu: np.ndarray) -> np.ndarr
 
     ``inertia`` ``(3, 3)`` (symmetric positive definite), η, ν ``(..., 3)`` → ``(..., 3)``. Kernel: ``connection_k``."""
     I = _core(inertia, M3)
-    lead, (I2, Iinv2, e2, n2) = rows((I, M3), (np.linalg.inv(I), M3), (eta, V3), (nu, V3))
-    out = np.empty((e2.shape[0], 3))
-    _connection_rows(I2, Iinv2, e2, n2, out)
-    return out.reshape(lead + V3)
+    return on_rows(_connection_rows, V3, (I, M3), (np.linalg.inv(I), M3), (eta, V3), (nu, V3))
 
 
 def nearest_rotation(A: np.ndarray) -> np.ndarray:
@@ -528,10 +515,7 @@ def nearest_rotation(A: np.ndarray) -> np.ndarray:
 
 def orthogonality_defect(R: np.ndarray) -> np.ndarray:
     """‖RᵀR − I‖_F, shape ``(...)`` (the drift of an integrated rotation)."""
-    lead, (R2,) = rows((R, M3))
-    out = np.empty(R2.shape[0])
-    _defect_rows(R2, out)
-    return out.reshape(lead)
+    return on_rows(_defect_rows, (), (R, M3))
 
 
 def random_rotation(rng: np.random.Generator, shape: tuple = ()) -> np.ndarray:

@@ -19,11 +19,12 @@ import numba as nb
 import numpy as np
 
 from .integrate import CompiledLoop
+from .rk import BREAKDOWN_OUTCOME as BREAKDOWN  # noqa: F401 - the outcome codes, re-exported with OUTCOMES
+from .rk import CONVERGED, NOT_CONVERGED  # noqa: F401
 from .rk import (_CONTROL, N_SUMMARY, OUTCOMES, S_DRIFT_MAX, S_FINAL_ERROR, S_MIN_ERROR, S_NFEV, S_OUTCOME, S_PEAK_U,
                  S_REJECTED, S_STATUS, S_STEP_LIMITED, S_STEPS, S_T_BREAKDOWN, S_T_END, S_T_FIRST_BELOW, S_T_SETTLE,
                  _batch_kernel, _method, _validated)
 
-CONVERGED, BREAKDOWN, NOT_CONVERGED = range(3)
 
 @dataclass(frozen=True)
 class BatchSettings:
