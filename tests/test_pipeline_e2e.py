@@ -64,23 +64,25 @@ def test_dvc_repro_in_a_fresh_copy_produces_every_output(tmp_path):
     assert second.returncode == 0
     assert "Running stage" not in second.stdout, second.stdout
 
-    # provenance: every meta.json carries the resolved config, its hash, git state, versions, platform, timing
+    # provenance: every meta.json carries the resolved config, its hash, the code's commit, package versions; the
+    # volatile facts (HEAD, dirty flag, host, platform, timing) are in the untracked sidecar results/.volatile/
     metrics = json.loads((copy / "results" / "metrics.json").read_text())
     for run_id in runs:
         meta = json.loads((copy / "results" / "runs" / run_id / "meta.json").read_text())
         assert meta["config"]["run_id"] == run_id and meta["config_hash"] == metrics[run_id]["config_hash"]
-        assert len(meta["provenance"]["git"]["commit"]) == 40 and meta["provenance"]["git"]["dirty"] is False
-        assert meta["provenance"]["packages"]["numpy"] and meta["provenance"]["platform"]
-        assert meta["solver_stats"]["nfev"] > 0 and "wall_s" in meta["solver_stats"]
+        assert len(meta["provenance"]["code"]["commit"]) == 40 and meta["provenance"]["code"]["modified"] is False
+        assert meta["provenance"]["packages"]["numpy"] and "platform" not in meta["provenance"]
+        assert meta["solver_stats"]["nfev"] > 0 and "wall_s" not in meta["solver_stats"]
+        side = json.loads((copy / "results" / ".volatile" / "runs" / f"{run_id}.json").read_text())
+        assert side["solver_wall_s"] >= 0 and side["platform"] and len(side["git"]["commit"]) == 40
 
-    # determinism: a forced rerun gives byte-identical metrics, tables, plot exports, report and figures
+    # determinism (issue 13): a forced rerun gives byte-identical dvc.lock, runs, metrics, tables, plot exports,
+    # summaries, report and figures (no timing, host or dirty flag inside any of them)
     def snapshot():
-        files = [copy / "results" / "metrics.json", copy / "results" / "REPORT.md"]
-        for folder in ("results/tables", "results/plots", "figures", "results/sweeps"):
+        files = [copy / "dvc.lock", copy / "results" / "metrics.json", copy / "results" / "REPORT.md"]
+        for folder in ("results/runs", "results/tables", "results/plots", "figures", "results/sweeps"):
             files += sorted((copy / folder).rglob("*"))
-        # summary.json carries wall-clock rates (states per second): everything else must be byte-identical
-        return {str(f.relative_to(copy)): f.read_bytes() for f in files
-                if f.is_file() and f.name != "summary.json" and not f.name.endswith(".log")}
+        return {str(f.relative_to(copy)): f.read_bytes() for f in files if f.is_file() and not f.name.endswith(".log")}
 
     before = snapshot()
     forced = subprocess.run(dvc + ["repro", "--force"], cwd=copy, env=env, capture_output=True, text=True)

@@ -271,32 +271,64 @@ class _Composition(Exception):
     pass
 
 
-def stage_task(cfg, run: Callable[[dict, Path], T], staged: bool = True) -> T:
-    """Body of a ``@hydra.main`` task: resolve the config, call ``run(plain_config, output_dir)``; a ``ConfigError``
-    becomes one line on stderr and exit status 2.
+def portable_hydra_config(hydra_cfg):
+    """A copy of the job's Hydra config for ``.hydra/hydra.yaml`` without machine paths: ``runtime.cwd`` becomes
+    ``.``, ``runtime.output_dir`` becomes relative to it and a file config source relative to the repository (``conf``)
+    when it lies in it (else to cwd), so the folder is the same bytes in every clone (it is part of a DVC output)."""
+    from omegaconf import OmegaConf
+
+    node = OmegaConf.to_container(hydra_cfg, resolve=False)
+    rt = node["hydra"]["runtime"]
+    cwd = str(rt["cwd"])
+    rt["output_dir"] = os.path.relpath(str(rt["output_dir"]), cwd)
+    for src in rt["config_sources"]:
+        if src["schema"] == "file" and os.path.isabs(str(src["path"])):
+            path = Path(src["path"])
+            base = CONF_DIR.parent if CONF_DIR.parent in path.parents else cwd
+            src["path"] = os.path.relpath(path, base)
+    rt["cwd"] = "."
+    return OmegaConf.create(node)
+
+
+def stage_task(cfg, run: Callable[[dict, Path, dict], T], staged: bool = True) -> T:
+    """Body of a ``@hydra.main`` task: resolve the config, call ``run(plain_config, output_dir, volatile)``; a
+    ``ConfigError`` becomes one line on stderr and exit status 2.
+
+    ``volatile`` (``provenance.volatile()``, taken before anything is written; ``run`` may add timings to it) is
+    written, with the job's wall time, to the untracked sidecar ``<results_dir>/.volatile/<output>.json`` when ``run``
+    returned — never into the output itself (issue 13: two forced repros leave every DVC output byte-identical).
 
     With ``staged`` (a run folder), ``run`` writes into a temporary sibling folder, together with the job's
     ``.hydra/`` (config.yaml, hydra.yaml, overrides.yaml), and the folder replaces Hydra's output folder only when
     ``run`` returned: a failed or interrupted job leaves the previous result as it was."""
+    import time
+
     from hydra.core.hydra_config import HydraConfig
     from omegaconf import OmegaConf
 
     from ..spec import ConfigError
     from . import io
-    from .config import to_plain
+    from .config import results_dir, to_plain
+    from .provenance import volatile, write_volatile
 
     TaskStarted.flag = True
     plain = to_plain(cfg)
     out = Path(HydraConfig.get().runtime.output_dir)
+    facts = volatile()
+    started = time.perf_counter()
     try:
         if not staged:
-            return run(plain, out)
-        with io.staged_dir(out) as tmp:
-            hydra_cfg = HydraConfig.instance().cfg
-            for fname, node in (("config.yaml", cfg), ("hydra.yaml", hydra_cfg),
-                                ("overrides.yaml", hydra_cfg.hydra.overrides.task)):
-                io.write_text(tmp / ".hydra" / fname, OmegaConf.to_yaml(node))
-            return run(plain, tmp)
+            result = run(plain, out, facts)
+        else:
+            with io.staged_dir(out) as tmp:
+                hydra_cfg = HydraConfig.instance().cfg
+                for fname, node in (("config.yaml", cfg), ("hydra.yaml", portable_hydra_config(hydra_cfg)),
+                                    ("overrides.yaml", hydra_cfg.hydra.overrides.task)):
+                    io.write_text(tmp / ".hydra" / fname, OmegaConf.to_yaml(node))
+                result = run(plain, tmp, facts)
+        facts["job_wall_s"] = round(time.perf_counter() - started, 3)
+        write_volatile(out, facts, results_dir(plain.get("results_dir")))
+        return result
     except ConfigError as err:
         _fail([str(err)])
     finally:

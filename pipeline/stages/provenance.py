@@ -1,26 +1,52 @@
-"""Provenance recorded in every result file: git commit and dirtiness, package versions, platform."""
+"""Provenance of every result file, split in two (issue 13, item 3: quiet diffs).
+
+* ``provenance()`` — recorded INSIDE the outputs (meta.json, summary.json): only facts that are the same whenever the
+  same code and config run again: the commit that last changed the code (``git log -1 -- pipeline``, not HEAD, so a
+  commit of results or docs changes nothing), whether the code differed from that commit, and the package versions.
+  Two forced ``dvc repro`` at one commit therefore write byte-identical outputs and leave ``dvc.lock`` unchanged.
+* ``volatile()`` — written NEXT TO the outputs, in the untracked sidecar ``<results_dir>/.volatile/<output>.json``
+  (``volatile_path``; git-ignored, no DVC stage reads or writes it): HEAD and whether the whole tree was dirty when the
+  job started, host, platform, UTC start time and wall-clock timings. These change on every run, so they are kept out
+  of every DVC-tracked file.
+"""
 from __future__ import annotations
 
+import datetime
 import platform
 import subprocess
 import sys
 from importlib import metadata
+from pathlib import Path
 
-PACKAGES = ("numpy", "scipy", "pandas", "pyarrow", "matplotlib", "hydra-core", "omegaconf", "dvc", "pipeline")
+PACKAGES = ("numpy", "scipy", "pandas", "pyarrow", "matplotlib", "hydra-core", "omegaconf", "dvc", "numba",
+            "pipeline")
+REPO = Path(__file__).resolve().parents[2]
+CODE_PATHS = ("pipeline",)
+"""The code every stage runs (repo-relative); its configs are recorded resolved in the outputs themselves."""
+VOLATILE_DIR = ".volatile"
 
 
-def _git(*args: str) -> str | None:
+def _git(*args: str, repo: Path = REPO) -> str | None:
     try:
-        out = subprocess.run(["git", *args], capture_output=True, text=True, timeout=10, check=True)
+        out = subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True, timeout=10, check=True)
     except (OSError, subprocess.SubprocessError):
         return None
     return out.stdout.strip()
 
 
-def git_state() -> dict:
-    """{commit, dirty}: HEAD and whether tracked files differ from it (untracked and ignored files don't count)."""
-    commit = _git("rev-parse", "HEAD")
-    status = _git("status", "--porcelain", "--untracked-files=no")
+def code_state(repo: Path = REPO) -> dict:
+    """{commit, modified}: the last commit that changed ``CODE_PATHS`` and whether the working copy of them differs
+    from HEAD (untracked files in them count, ignored ones such as __pycache__ do not); None outside a git checkout."""
+    commit = _git("log", "-1", "--format=%H", "--", *CODE_PATHS, repo=repo)
+    status = _git("status", "--porcelain", "--untracked-files=normal", "--", *CODE_PATHS, repo=repo)
+    return {"commit": commit or None, "modified": None if status is None else bool(status)}
+
+
+def git_state(repo: Path = REPO) -> dict:
+    """{commit, dirty}: HEAD and whether any tracked file differs from it (volatile: results written by an earlier
+    stage of the same ``dvc repro`` make the tree dirty)."""
+    commit = _git("rev-parse", "HEAD", repo=repo)
+    status = _git("status", "--porcelain", "--untracked-files=no", repo=repo)
     return {"commit": commit, "dirty": None if status is None else bool(status)}
 
 
@@ -35,9 +61,30 @@ def package_versions() -> dict:
 
 
 def provenance() -> dict:
-    return {
-        "git": git_state(),
-        "packages": package_versions(),
-        "python": sys.version.split()[0],
-        "platform": platform.platform(),
-    }
+    """The reproducible provenance stored inside an output (see the module docstring)."""
+    return {"code": code_state(), "packages": package_versions(), "python": sys.version.split()[0]}
+
+
+def volatile() -> dict:
+    """The facts of this particular execution (sidecar only): call it when the job starts, before anything is
+    written, so ``git.dirty`` describes the tree the job saw and not the job's own outputs."""
+    return {"git": git_state(), "host": platform.node(), "platform": platform.platform(),
+            "started_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+
+
+def volatile_path(out_dir: Path | str, results_dir: Path | str | None = None) -> Path:
+    """``<results_dir>/.volatile/<out_dir relative to results_dir>.json``; without ``results_dir`` (or with an
+    ``out_dir`` outside it) ``<out_dir's parent>/.volatile/<name>.json``. Never inside a DVC output or dependency
+    folder (results/runs is one)."""
+    out_dir = Path(out_dir).resolve()
+    if results_dir is not None:
+        root = Path(results_dir).resolve()
+        if root in out_dir.parents:
+            return root / VOLATILE_DIR / f"{out_dir.relative_to(root)}.json"
+    return out_dir.parent / VOLATILE_DIR / f"{out_dir.name}.json"
+
+
+def write_volatile(out_dir: Path | str, facts: dict, results_dir: Path | str | None = None) -> Path:
+    from . import io
+
+    return io.write_json(volatile_path(out_dir, results_dir), facts)

@@ -5,7 +5,8 @@
     python -m pipeline.stages.simulate -m experiment=s2_run1 controller.kp=1,2,4     # Hydra multirun (a sweep)
 
 Writes into the Hydra output dir (``results/runs/<run_id>/`` for a single run): ``trajectory.parquet`` and, last,
-``meta.json`` (resolved config, status, solver statistics, initial-state corrections, provenance). The folder is
+``meta.json`` (resolved config, status, solver statistics, initial-state corrections, provenance without timings or
+host: those go to the untracked ``results/.volatile/runs/<run_id>.json``, ``provenance``). The folder is
 written aside and swapped into place only when the run finished (``cli.stage_task``). Bad config values end the run
 with one line on stderr and exit status 2 before anything is written (``cli.run_hydra``, every job of a multirun).
 
@@ -34,14 +35,19 @@ from .results import REPO, pipeline_config
 from .provenance import provenance
 
 
-def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
-    """Simulate one run from a resolved config and write its outputs into ``out_dir``. Returns meta."""
+def run(cfg_plain: dict, out_dir: Path, progress: bool = False, volatile: dict | None = None) -> dict:
+    """Simulate one run from a resolved config and write its outputs into ``out_dir``. Returns meta. The solver's wall
+    time goes into ``volatile`` (the untracked sidecar, ``cli.stage_task``), not into meta.json."""
     spec = run_spec(cfg_plain)
     (out_dir / "meta.json").unlink(missing_ok=True)  # meta.json marks a finished run: never leave a stale one
     sim = families.run(spec, progress=progress)
     for message in sim.warnings:
         print(f"warning: {message}", file=sys.stderr)
     result = sim.result
+    stats = dict(result.stats)
+    wall = stats.pop("wall_s", None)
+    if volatile is not None:
+        volatile["solver_wall_s"] = wall
     io.write_parquet(out_dir / "trajectory.parquet", pd.DataFrame(sim.columns))
     meta = {
         "run_id": spec.run_id,
@@ -49,7 +55,7 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
         "status": result.status,
         "t_end": result.t_end,
         "reason": result.reason,
-        "solver_stats": result.stats,
+        "solver_stats": stats,
         "initial_state_corrections": sim.corrections,
         "config": cfg_plain,
         "config_hash": config_hash(cfg_plain),
@@ -117,7 +123,7 @@ def name_run(job, planner) -> list[str]:
     return [f"run_id={job.plain['run_id']}+{config_hash(_essence(job.plain))[:8]}"]
 
 
-def summary_line(meta: dict) -> str:
+def summary_line(meta: dict, wall_s: float | None = None) -> str:
     """The one line printed after a run; never fails on a short run (e.g. a breakdown at t = 0 has no wall time)."""
     stats = meta.get("solver_stats") or {}
     t_end = meta.get("t_end")
@@ -125,13 +131,19 @@ def summary_line(meta: dict) -> str:
                                                                    else "?")
     if meta.get("reason"):
         line += f" ({meta['reason']})"
-    return line + f"  [{stats.get('nfev', '?')} rhs evaluations, {stats.get('wall_s', 0.0)} s]"
+    return line + f"  [{stats.get('nfev', '?')} rhs evaluations, {0.0 if wall_s is None else wall_s} s]"
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    meta = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, progress=bool(plain.get("progress", True))))
-    print(summary_line(meta))
+    facts: dict = {}
+
+    def task(plain, out_dir, volatile):
+        facts["volatile"] = volatile  # filled in by run
+        return run(plain, out_dir, progress=bool(plain.get("progress", True)), volatile=volatile)
+
+    meta = stage_task(cfg, task)
+    print(summary_line(meta, facts["volatile"].get("solver_wall_s")))
 
 
 def cli(argv: list[str] | None = None) -> None:

@@ -9,7 +9,8 @@ batched simulator.
     python -m pipeline.stages.sweep_merge --shards results/multirun/s2_basin --out results/sweeps/s2_basin
 
 Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
-(per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance). A shard
+(per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance; timings and
+host only in the untracked ``results/.volatile/sweeps/<name>.json``). A shard
 (``sweep.shard=i`` of ``sweep.shards=k``) samples all n states from the study's seed and integrates the contiguous
 block i of them; ``sweep_merge`` joins the k shards into the table and summary of the unsharded study.
 Each law's closed loop comes from exactly the configs a single run uses (experiment + controller), composed with
@@ -60,7 +61,10 @@ def initial_states(spec: RunSpec, sweep: SweepSpec, n: int, seed: int) -> tuple[
     return FAMILIES[spec.family].basin_initial_states(spec, seed, n, sweep.velocity_std)
 
 
-def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show: bool) -> dict:
+def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show: bool,
+              timings: dict | None = None) -> dict:
+    """Integrate the batch ``x0`` ``(n, d)``; its wall time and rate are printed and put in ``timings[label]`` (the
+    untracked sidecar), never in the study's outputs."""
     settings = BatchSettings(horizon=sweep.horizon, u_max=spec.controller.u_max, tol=sweep.tol, method=sweep.method,
                              rtol=sweep.rtol, atol=sweep.atol, max_steps=sweep.max_steps, chunk=sweep.chunk)
     system = FAMILIES[spec.family].build(spec)
@@ -70,6 +74,8 @@ def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show:
     wall = time.perf_counter() - started
     rate = x0.shape[0] / wall if wall > 0 else float("inf")
     print(f"{label}: {x0.shape[0]} initial states in {wall:.2f} s ({rate:.1f} states/s)", file=sys.stderr)
+    if timings is not None:
+        timings[label] = {"wall_s": round(wall, 3), "states_per_s": round(rate, 1)}
     return res
 
 
@@ -88,11 +94,11 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.
 
 
 def _shard_frame(spec: RunSpec, sweep: SweepSpec, n: int, seed: int, label: str, show: bool, part: str,
-                 kp: float, f_diss) -> pd.DataFrame:
+                 kp: float, f_diss, timings: dict | None = None) -> pd.DataFrame:
     """Sample all n states (one seed: every shard draws the same n), integrate this shard's block of them."""
     x0, cols = initial_states(spec, sweep, n, seed)
     rows = sweep.rows(n)
-    res = run_batch(spec, sweep, x0[rows], label, show)
+    res = run_batch(spec, sweep, x0[rows], label, show, timings)
     return _frame(res, {k: np.asarray(v)[rows] for k, v in cols.items()}, spec.controller.name, kp, f_diss, part)
 
 
@@ -103,8 +109,10 @@ def study_metadata(sweep: SweepSpec, cfg_plain: dict, families: set, caps: set) 
             "shards": sweep.shards, "config": cfg_plain, "config_hash": config_hash(cfg_plain)}
 
 
-def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
+def run(cfg_plain: dict, out_dir: Path, show: bool = False, volatile: dict | None = None) -> dict:
+    """Run the study of ``cfg_plain`` into ``out_dir``; per-batch timings go to ``volatile["batches"]``."""
     sweep = sweep_spec(cfg_plain.get("sweep"))
+    timings = None if volatile is None else volatile.setdefault("batches", {})
     frames, families, caps = [], set(), set()
     tag = "" if sweep.shards == 1 else f" [shard {sweep.shard} of {sweep.shards}]"
     for law in sweep.laws:
@@ -112,7 +120,7 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
         families.add(spec.family)
         caps.add(spec.controller.u_max)
         frames.append(_shard_frame(spec, sweep, sweep.n, sweep.seed, f"{sweep.name}/{law}{tag}", show, "basin",
-                                   spec.controller.kp, spec.controller.f_diss))
+                                   spec.controller.kp, spec.controller.f_diss, timings))
     if sweep.grid is not None:
         g = sweep.grid
         for law in g.laws:
@@ -121,7 +129,7 @@ def run(cfg_plain: dict, out_dir: Path, show: bool = False) -> dict:
                     spec = law_spec(sweep, law, (f"controller.kp={kp}", f"controller.f_diss={fd}"))
                     frames.append(_shard_frame(spec, sweep, g.n, sweep.seed + 1,
                                                f"{sweep.name}/grid/{law}/kp={kp},f_diss={fd}{tag}", show, "grid", kp,
-                                               fd))
+                                               fd, timings))
     table = pd.concat(frames, ignore_index=True)
     per_law, grid_rows = study_summary(table)
     summary = {**study_metadata(sweep, cfg_plain, families, caps), "laws": per_law, "grid": grid_rows,
@@ -144,8 +152,8 @@ def write_study(out_dir: Path, table: pd.DataFrame, summary: dict) -> None:
 
 @hydra.main(config_path=str(CONF_DIR), config_name="study", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    summary = stage_task(cfg, lambda plain, out_dir: run(plain, out_dir, show=bool(plain.get("progress", True))),
-                         staged=False)
+    summary = stage_task(cfg, lambda plain, out_dir, volatile: run(plain, out_dir, show=bool(plain.get("progress", True)),
+                                                                   volatile=volatile), staged=False)
     for law, rec in summary["laws"].items():
         parts = ", ".join(f"{k} {v['fraction']:.3f} [{v['wilson95'][0]:.3f}, {v['wilson95'][1]:.3f}]"
                           for k, v in rec["fractions"].items())

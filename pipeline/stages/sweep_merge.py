@@ -17,7 +17,7 @@ import pandas as pd
 from ..analysis.basin import study_summary
 from ..spec import config_hash
 from . import io
-from .provenance import provenance
+from .provenance import provenance, volatile, write_volatile
 from .results import BadInput, fail, read_json_file
 from .sweep import write_study
 
@@ -80,11 +80,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--shards", required=True, help="the multirun folder of the shards")
     ap.add_argument("--out", required=True, help="the study's folder (outcomes.parquet, summary.json)")
     args = ap.parse_args(argv)
+    facts = volatile()  # before anything is written (git.dirty of the tree this merge saw)
     try:
         table, summary = merge(read_shards(Path(args.shards)))
         out = Path(args.out)
         with io.output_lock(out.parent, out):
             write_study(out, table, summary)
+            write_volatile(out, facts)  # <out's parent>/.volatile/<name>.json, like the lock: untracked
     except (BadInput, io.Locked) as err:
         return fail(err)
     print(f"merged {summary['merged_from']} shards ({len(table)} rows) into {args.out}/")

@@ -33,7 +33,7 @@ def test_tiny_study_writes_outputs_with_provenance(tmp_path):
     assert len(table) == 8 and set(table["outcome"]) <= {"converged", "breakdown", "not_converged"}
     summary = json.loads((d / "summary.json").read_text())
     assert summary["seed"] == summary["config"]["sweep"]["seed"]
-    assert "commit" in summary["provenance"]["git"]
+    assert "commit" in summary["provenance"]["code"] and "platform" not in summary["provenance"]
     for rec in summary["laws"].values():
         assert abs(sum(v["fraction"] for v in rec["fractions"].values()) - 1) < 1e-12
         for v in rec["fractions"].values():
