@@ -6,26 +6,22 @@ import math
 
 import numpy as np
 import pandas as pd
+from scipy.stats import binomtest
 
 from ..sim.batch import OUTCOMES
 from .run_metrics import settling_time
 
-Z95 = 1.959963984540054  # standard normal 97.5 % quantile
+Z95 = 1.959963984540054  # standard normal 97.5 % quantile (the z of the 95 % Wilson interval)
 U_QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95, 0.99)
 
 
-def wilson_interval(k: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """Wilson score interval for a binomial proportion k/n (95 % for the default z). (nan, nan) when n = 0."""
+def wilson_interval(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval for a binomial proportion k/n: scipy's ``binomtest(k, n).proportion_ci(method="wilson")``
+    (95 % by default). (nan, nan) when n = 0 (scipy refuses n = 0: no trial, no interval)."""
     if n <= 0:
         return (math.nan, math.nan)
-    p = k / n
-    denom = 1.0 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    # at k = 0 (k = n) the bound is exactly 0 (1): centre = half there; do not let rounding say otherwise
-    lo = 0.0 if k == 0 else max(0.0, centre - half)
-    hi = 1.0 if k == n else min(1.0, centre + half)
-    return (lo, hi)
+    ci = binomtest(int(k), int(n)).proportion_ci(confidence_level=confidence, method="wilson")
+    return (float(ci.low), float(ci.high))
 
 
 def summarise(outcome: np.ndarray, peak_u: np.ndarray, t_breakdown: np.ndarray, step_limited: np.ndarray) -> dict:

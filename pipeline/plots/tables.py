@@ -1,6 +1,8 @@
 """Plain formatters for result tables (CSV, Markdown, LaTeX) without optional pandas extras."""
 from __future__ import annotations
 
+import csv
+import io
 import math
 from typing import Sequence
 
@@ -24,8 +26,15 @@ def to_markdown(header: Sequence[str], rows: Sequence[Sequence]) -> str:
     return "\n".join(lines) + "\n"
 
 
+TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_", "{": r"\{",
+               "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+"""LaTeX's ten special characters and their text-mode spellings."""
+
+
 def _tex_escape(s: str) -> str:
-    return s.replace("\\", r"\textbackslash{}").replace("_", r"\_").replace("%", r"\%").replace("&", r"\&")
+    """``s`` as LaTeX text: each of ``\\ & % $ # _ { } ~ ^`` replaced by its escape (one pass, so the braces an escape
+    introduces are not escaped again)."""
+    return "".join(TEX_SPECIAL.get(c, c) for c in s)
 
 
 def to_latex(header: Sequence[str], rows: Sequence[Sequence]) -> str:
@@ -38,9 +47,15 @@ def to_latex(header: Sequence[str], rows: Sequence[Sequence]) -> str:
 
 
 def to_csv(header: Sequence[str], rows: Sequence[Sequence]) -> str:
+    """RFC 4180 CSV (the csv module: a cell with a comma, quote or newline is quoted); floats as ``repr`` (round
+    trip), None and non-finite numbers as empty cells."""
     def cell(v):
         if v is None or (isinstance(v, float) and not math.isfinite(v)):
             return ""
         return repr(v) if isinstance(v, float) else str(v)
 
-    return "\n".join([",".join(header)] + [",".join(cell(v) for v in row) for row in rows]) + "\n"
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([cell(v) for v in row] for row in rows)
+    return buf.getvalue()

@@ -31,3 +31,21 @@ def test_summary_fractions_sum_to_one_and_ignore_infinite_peaks():
     assert sum(v["count"] for v in out["fractions"].values()) == 4
     assert out["fractions"]["breakdown"]["fraction"] == 0.5
     assert out["peak_u_quantiles"]["q50"] == 3.0 and out["step_limited"] == 1
+
+
+def test_wilson_matches_the_score_interval_formula_and_n0():
+    """Independent check of the library call: the Wilson bounds are the roots p of (k/n − p)² = z² p(1 − p)/n (the
+    score test at level 95 %), i.e. centre ± half with centre = (k/n + z²/2n)/(1 + z²/n); n = 0 gives (nan, nan)."""
+    for n in (1, 5, 37, 1000):
+        for k in sorted({0, 1, n // 3, n // 2, n - 1, n}):
+            lo, hi = wilson_interval(k, n)
+            p, z2 = k / n, Z95**2
+            denom = 1 + z2 / n
+            centre = (p + z2 / (2 * n)) / denom
+            half = Z95 * np.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / denom
+            assert lo == pytest.approx(max(0.0, centre - half), abs=1e-12)
+            assert hi == pytest.approx(min(1.0, centre + half), abs=1e-12)
+            for bound in (lo, hi):
+                if 0 < bound < 1:
+                    assert (p - bound) ** 2 == pytest.approx(z2 * bound * (1 - bound) / n, rel=1e-9, abs=1e-15)
+    assert all(np.isnan(wilson_interval(0, 0)))
