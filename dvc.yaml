@@ -22,10 +22,14 @@ stages:
         - pipeline/geometry
         - pipeline/control
         - conf/config.yaml
-        - conf/experiment   # whole folder: experiments may include one another (defaults)
-        - conf/controller/${item.controller}.yaml
-        - conf/solver
-        - conf/inertia
+        - conf/inertia      # whole folder: an SO(3) experiment includes one reading (defaults: /inertia); over-approximate
+      # Issue 13: the config files this run composes, as DVC params (`dvc params diff`, `dvc exp run -S
+      # conf/experiment/<e>.yaml:controller.kp=2`, `dvc exp show`); an edit marks exactly the runs that read the file.
+      # An experiment file includes no other experiment (tests/stages/test_dvc_params.py checks the list against Hydra).
+      params:
+        - conf/experiment/${item.experiment}.yaml:
+        - conf/controller/${item.controller}.yaml:
+        - conf/solver/dop853.yaml:
       outs:
         - results/runs/${key}:
             persist: true
@@ -36,8 +40,10 @@ stages:
       - pipeline/stages/metrics.py
       - pipeline/analysis/run_metrics.py
       - pipeline/plots/tables.py
-      - conf/pipeline.yaml
       - results/runs
+    params:
+      - conf/pipeline.yaml:
+          - runs
     metrics:
       - results/metrics.json:
           cache: false
@@ -55,8 +61,10 @@ stages:
     deps:
       - pipeline/stages/figures.py
       - pipeline/plots
-      - conf/pipeline.yaml
       - results/runs
+    params:
+      - conf/pipeline.yaml:
+          - runs
     outs:
       - figures:
           cache: false
@@ -77,10 +85,11 @@ stages:
         - pipeline/geometry
         - pipeline/control
         - conf/study.yaml
-        - conf/sweep/${key}.yaml
-        - conf/experiment
+        - conf/experiment   # the study's experiment and laws are named inside the sweep file: whole folders
         - conf/controller
         - conf/inertia
+      params:
+        - conf/sweep/${key}.yaml:
       outs:
         - results/sweeps/${key}/outcomes.parquet:
             persist: true
