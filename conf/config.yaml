@@ -20,3 +20,17 @@ hydra:
       override_dirname:
         exclude_keys: [experiment, controller, results_dir, progress, run_id]
   output_subdir: null   # .hydra/ is written by the task into the staged folder (pipeline/stages/cli.py:stage_task)
+  help:                 # this app's own groups only (Hydra's default lists every folder of conf/, sweep/ included)
+    app_name: simulate
+    template: |-
+      python -m pipeline.stages.simulate [group=option ...] [key=value ...]   (one run; -m for a multirun)
+
+      == Configuration groups (options: the files in conf/<group>/) ==
+      experiment   the paper's experiment (conf/experiment/)
+      controller   the tracking law (conf/controller/)
+      solver       the integrator (conf/solver/)
+      inertia      the reading of the printed inertia, SO(3) only (conf/inertia/)
+
+      == Config (override any key: controller.kp=2; types in pipeline/stages/config.py) ==
+      $CONFIG
+      $FLAGS_HELP

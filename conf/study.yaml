@@ -14,5 +14,16 @@ hydra:
     dir: ${results_dir}/multirun/${sweep.name}
     subdir: ${hydra:job.override_dirname}
   output_subdir: null
+  help:                 # this app's own group only
+    app_name: sweep
+    template: |-
+      python -m pipeline.stages.sweep sweep=<study> [sweep.key=value ...]   (a basin study; -m for shards)
+
+      == Configuration groups (options: the files in conf/<group>/) ==
+      sweep        the basin study (conf/sweep/); its experiment and laws are keys of it
+
+      == Config (override any key: sweep.n=10000; types in pipeline/stages/config.py) ==
+      $CONFIG
+      $FLAGS_HELP
   job:
     chdir: false

@@ -16,7 +16,7 @@ pinned paper runs of conf/pipeline.yaml are DVC's): a run with further overrides
 """
 from __future__ import annotations
 
-import sys
+import logging
 import warnings
 from pathlib import Path
 
@@ -34,6 +34,9 @@ from .config import run_spec
 from .results import REPO, pipeline_config
 from .provenance import provenance
 
+log = logging.getLogger(__name__)
+"""Through Hydra's job logging (conf/config.yaml: hydra/job_logging=stdout, plain messages on stdout)."""
+
 
 def run(cfg_plain: dict, out_dir: Path, progress: bool = False, volatile: dict | None = None) -> dict:
     """Simulate one run from a resolved config and write its outputs into ``out_dir``. Returns meta. The solver's wall
@@ -42,7 +45,7 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False, volatile: dict |
     (out_dir / "meta.json").unlink(missing_ok=True)  # meta.json marks a finished run: never leave a stale one
     sim = families.run(spec, progress=progress)
     for message in sim.warnings:
-        print(f"warning: {message}", file=sys.stderr)
+        log.warning("warning: %s", message)
     result = sim.result
     stats = dict(result.stats)
     wall = stats.pop("wall_s", None)
@@ -143,7 +146,7 @@ def main(cfg: DictConfig) -> None:
         return run(plain, out_dir, progress=bool(plain.get("progress", True)), volatile=volatile)
 
     meta = stage_task(cfg, task)
-    print(summary_line(meta, facts["volatile"].get("solver_wall_s")))
+    log.info(summary_line(meta, facts["volatile"].get("solver_wall_s")))
 
 
 def cli(argv: list[str] | None = None) -> None:

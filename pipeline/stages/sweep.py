@@ -21,6 +21,7 @@ stage's output and is left alone.
 """
 from __future__ import annotations
 
+import logging
 import shutil
 import sys
 import tempfile
@@ -42,6 +43,9 @@ from . import io
 from .cli import CONF_DIR, run_hydra, stage_task
 from .config import run_spec, study_checks, sweep_spec, to_plain
 from .provenance import provenance
+
+log = logging.getLogger(__name__)
+"""Through Hydra's job logging (conf/study.yaml: hydra/job_logging=stdout, plain messages on stdout)."""
 
 
 def law_spec(sweep: SweepSpec, law: str, overrides: tuple[str, ...] = ()) -> RunSpec:
@@ -73,7 +77,7 @@ def run_batch(spec: RunSpec, sweep: SweepSpec, x0: np.ndarray, label: str, show:
         res = simulate_batch(system, x0, settings, progress=bar.update)
     wall = time.perf_counter() - started
     rate = x0.shape[0] / wall if wall > 0 else float("inf")
-    print(f"{label}: {x0.shape[0]} initial states in {wall:.2f} s ({rate:.1f} states/s)", file=sys.stderr)
+    log.info("%s: %d initial states in %.2f s (%.1f states/s)", label, x0.shape[0], wall, rate)
     if timings is not None:
         timings[label] = {"wall_s": round(wall, 3), "states_per_s": round(rate, 1)}
     return res
@@ -157,7 +161,7 @@ def main(cfg: DictConfig) -> None:
     for law, rec in summary["laws"].items():
         parts = ", ".join(f"{k} {v['fraction']:.3f} [{v['wilson95'][0]:.3f}, {v['wilson95'][1]:.3f}]"
                           for k, v in rec["fractions"].items())
-        print(f"{law}: {parts}")
+        log.info("%s: %s", law, parts)
 
 
 def validate(cfg_plain: dict) -> None:

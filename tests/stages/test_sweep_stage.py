@@ -38,7 +38,7 @@ def test_tiny_study_writes_outputs_with_provenance(tmp_path):
         assert abs(sum(v["fraction"] for v in rec["fractions"].values()) - 1) < 1e-12
         for v in rec["fractions"].values():
             assert v["wilson95"][0] <= v["fraction"] <= v["wilson95"][1]
-    assert "states/s" in proc.stderr
+    assert "states/s" in proc.stdout  # through Hydra's job logger (hydra/job_logging=stdout)
 
 
 def test_two_shards_on_submitit_merge_into_the_unsharded_study(tmp_path):
