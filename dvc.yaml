@@ -129,9 +129,24 @@ stages:
           cache: false
           persist: true
 
+# Issue 13: `dvc plots show` / `dvc plots diff <rev>` draw the tracking error and |u| of every run as two separate
+# log-scaled plots (template .dvc/plots/log_y.json; data: results/plots/<series>/<run>.csv of the metrics stage).
 plots:
-  - results/plots:
+  - results/plots/error:
+      template: log_y
       x: t
-      y: [error, u_norm]
+      y: error
       x_label: t [s]
-      y_label: tracking error [rad] / |u|
+      y_label: tracking error [rad]
+  - results/plots/u_norm:
+      template: log_y
+      x: t
+      y: u_norm
+      x_label: t [s]
+      y_label: "|u|"
+  # the figures as images (dvc plots diff shows each PNG of two revisions side by side); DVC reports the PDFs next to
+  # them as "failed to load" (it renders only image files and data series) and draws everything else
+  - figures
+  - results/sweeps/s2_basin/figures
+  - results/sweeps/so3_basin/figures
+  - results/sweeps/lissajous_basin/figures

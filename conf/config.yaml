@@ -11,9 +11,9 @@ defaults:
 hydra:
   run:
     dir: ${results_dir}/runs/${run_id}
-  sweep:
-    dir: ${results_dir}/multirun/${run_id}
-    subdir: ${hydra:job.override_dirname}
+  sweep:                # one folder for every multirun: swept choices (controller=a,b) must not pick it (issue 13)
+    dir: ${results_dir}/multirun
+    subdir: ${run_id}/${hydra:job.override_dirname}
   job:
     chdir: false
     config:

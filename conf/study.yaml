@@ -10,9 +10,9 @@ progress: true
 hydra:
   run:
     dir: ${results_dir}/sweeps/${sweep.name}
-  sweep:
-    dir: ${results_dir}/multirun/${sweep.name}
-    subdir: ${hydra:job.override_dirname}
+  sweep:                # as conf/config.yaml: the swept study (sweep=a,b) must not pick the sweep folder
+    dir: ${results_dir}/multirun
+    subdir: ${sweep.name}/${hydra:job.override_dirname}
   output_subdir: null
   help:                 # this app's own group only
     app_name: sweep

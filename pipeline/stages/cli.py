@@ -211,7 +211,40 @@ def check_outputs(jobs: list[Job], areas: tuple[str, ...], multirun: bool) -> Pa
                               "sweep a key that names the folder (see hydra.job.config.override_dirname.exclude_keys)")
         seen[resolved] = j.overrides
         j.output_dir = resolved
+    if multirun:
+        for j in jobs:
+            check_previous(j)
     return root
+
+
+MARKERS = ("meta.json", "summary.json")
+"""The file that marks a finished job (simulate, sweep); both record the job's resolved ``config``."""
+UNRESULTING = ("progress", "results_dir")
+"""Config keys that do not change a job's result."""
+
+
+def check_previous(job: Job) -> None:
+    """A multirun job may replace a finished job of an earlier sweep in its folder only when both have the same config
+    (same overrides and same config files: the result is the same); otherwise (e.g. a gain in conf/experiment/ changed
+    since) the earlier result is kept and the sweep refused, before anything runs."""
+    import json
+
+    from ..spec import ConfigError
+
+    for name in MARKERS:
+        marker = job.output_dir / name
+        if not marker.is_file():
+            continue
+        try:
+            old = json.loads(marker.read_text(encoding="utf-8")).get("config")
+        except (OSError, ValueError, AttributeError):
+            old = None
+        strip = lambda c: {k: v for k, v in (c or {}).items() if k not in UNRESULTING}
+        if not isinstance(old, dict) or strip(old) != strip(job.plain):
+            raise ConfigError("hydra.sweep.dir", str(job.output_dir), f"holds a finished job of an earlier sweep with "
+                              f"another config ({name}); it is not overwritten unasked",
+                              "delete that folder, or write this sweep elsewhere: hydra.sweep.dir=<results_dir>/"
+                              "multirun/<name>")
 
 
 # -------------------------------------------------------------------------------------------------- running --

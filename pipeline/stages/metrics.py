@@ -24,19 +24,23 @@ from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
 
 
 PLOT_STEP = 0.01  # s: grid of the small CSV exports behind `dvc plots`
+PLOT_SERIES = ("error", "u_norm")
+"""One folder per series, ``plots/<series>/<run>.csv`` (columns t, <series>): dvc.yaml draws each as its own
+log-scaled plot (a DVC plot definition takes one folder)."""
 
 
 def metrics_for(run_dirs: dict[str, Path], plots_dir: Path | None = None) -> dict[str, dict]:
-    """Metrics of each run; with ``plots_dir`` also write ``<run>.csv`` (t, error, u_norm every PLOT_STEP s)."""
+    """Metrics of each run; with ``plots_dir`` also write ``<series>/<run>.csv`` (t and the series every PLOT_STEP s)."""
     out, plots = compute(run_dirs, with_plots=plots_dir is not None)
-    for run_id, text in plots.items():
-        io.write_text(plots_dir / f"{run_id}.csv", text)
+    for rel, text in plots.items():
+        io.write_text(plots_dir / rel, text)
     return out
 
 
 def compute(run_dirs: dict[str, Path], with_plots: bool) -> tuple[dict[str, dict], dict[str, str]]:
-    """(metrics per run, plot CSV text per run), in memory: every run is read and checked before anything is
-    written. A NaN or inf in a trajectory is a value like any other (run_metrics skips non-finite samples)."""
+    """(metrics per run, plot CSV text per ``<series>/<run>.csv``), in memory: every run is read and checked before
+    anything is written. A NaN or inf in a trajectory is a value like any other (run_metrics skips non-finite
+    samples)."""
     out, plots = {}, {}
     for run_id, d in run_dirs.items():
         meta, traj = load_run(d)
@@ -48,8 +52,9 @@ def compute(run_dirs: dict[str, Path], with_plots: bool) -> tuple[dict[str, dict
             t = cols["t"]
             stride = max(1, int(round(PLOT_STEP / (t[1] - t[0])))) if t.size > 1 else 1
             idx = np.unique(np.r_[np.arange(0, t.size, stride), t.size - 1])
-            rows = [[float(t[i]), float(cols["error"][i]), float(cols["u_norm"][i])] for i in idx]
-            plots[run_id] = to_csv(["t", "error", "u_norm"], rows)
+            for series in PLOT_SERIES:
+                plots[f"{series}/{run_id}.csv"] = to_csv(["t", series], [[float(t[i]), float(cols[series][i])]
+                                                                         for i in idx])
     return out, plots
 
 
@@ -115,19 +120,18 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(args.out) if args.out else results
         metrics, plots = compute(dirs, with_plots=not args.runs_dir)  # every input checked before anything is written
         with io.output_lock(out, out / "tables", out / "plots"):
-            for folder in (out / "tables", out / "plots"):
+            for folder in (out / "tables", out / "plots", *(out / "plots" / s for s in PLOT_SERIES)):
                 io.remove_stale(folder)
             io.remove_stale(out, ["metrics.json"])
-            written = [io.write_text(out / "plots" / f"{run_id}.csv", text) for run_id, text in plots.items()]
+            written = [io.write_text(out / "plots" / rel, text) for rel, text in plots.items()]
             write_outputs(metrics, out / "metrics.json", out / "tables")
             write_so3_effort(metrics, out / "tables")
             if args.prune:
                 keep = set(written) | {out / "tables" / f"{n}.{e}" for n in ("metrics", "so3_effort")
                                        for e in ("csv", "md", "tex")}
-                for folder in (out / "tables", out / "plots"):
-                    for f in folder.iterdir():
-                        if f.is_file() and f not in keep:
-                            f.unlink()
+                for f in [*(out / "tables").iterdir(), *(out / "plots").rglob("*")]:
+                    if f.is_file() and f not in keep:
+                        f.unlink()
     except (BadInput, io.Locked) as err:
         return fail(err)
     for run, rec in metrics.items():

@@ -39,7 +39,7 @@ def test_dvc_repro_metrics_with_runs_missing_keeps_the_committed_outputs(tmp_pat
     (copy / "results" / "runs").mkdir(parents=True, exist_ok=True)
     (copy / "results" / "runs" / "s2_run1-agat_exact").mkdir()  # a run folder without its files
     committed = {p: p.read_bytes() for p in [copy / "results" / "metrics.json", *(copy / "results" / "tables").iterdir(),
-                                             *(copy / "results" / "plots").iterdir()]}
+                                             *(f for f in (copy / "results" / "plots").rglob("*") if f.is_file())]}
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
                PYTHONPATH=str(copy))
     git = ["git", "-c", "user.email=ci@example.invalid", "-c", "user.name=ci"]
