@@ -5,7 +5,7 @@ Each command runs in a copy of the repository (its tracked files; `pipeline/` is
 compiled kernels are not rebuilt) with short horizons appended to simulate commands (`horizon=0.2 output_dt=0.01`).
 Not run, with the reason: `make …` (they build a venv and run the whole pipeline or the whole test suite), the SLURM
 and sharded-study lines (they need a cluster), the venv set-up line (this test runs inside that environment).
-`dvc repro …` and `dvc exp run …` run only with AGAT_README_ALL=1 (they simulate the 20 s paper horizon)."""
+`dvc repro …`, `dvc exp run …` and the joblib multirun run only with AGAT_README_ALL=1 (``HEAVY``)."""
 import os
 import re
 import shlex
@@ -24,7 +24,9 @@ SKIP = {
     "hydra/launcher=slurm": "needs a SLURM cluster",
     "sweep_merge --shards results/multirun/s2_basin": "merges the sharded cluster study of the line before",
 }
-HEAVY = ("dvc repro", "dvc exp run")
+HEAVY = ("dvc repro", "dvc exp run", "python -m pipeline.stages.simulate -m hydra/launcher=local")
+"""Run only with AGAT_README_ALL=1: paper-length simulations, and the parallel multirun (its launcher has its own test,
+tests/stages/test_multirun.py)."""
 
 
 def readme_commands() -> list[str]:
@@ -43,7 +45,7 @@ def skip_reason(cmd: str) -> str | None:
         if key in cmd or (key == "make " and cmd.startswith("make ")):
             return why
     if cmd.startswith(HEAVY) and not os.environ.get("AGAT_README_ALL"):
-        return "runs paper-length simulations (set AGAT_README_ALL=1)"
+        return "slow: paper-length simulations or the parallel launcher (set AGAT_README_ALL=1)"
     return None
 
 
