@@ -25,13 +25,13 @@ def test_late_errors_depend_on_the_tolerance_and_t_predictable_marks_it():
     assert max(at10) - min(at10) > 0.1, at10
     assert max(at2) - min(at2) < 1e-6, at2
     run = families.run(spec)
-    rec = run_metrics(run.columns, run.result.status, run.result.t_end, "h")
+    rec = run_metrics(run.columns, run.result.status, run.result.t_end, "h", run.result.effort())
     assert 3.0 < rec["t_predictable"] < 9.0, rec["t_predictable"]
 
 
 def test_a_regular_run_is_predictable_throughout():
     spec = spec_for("experiment=s2_run2", "controller=agat_printed")
     run = families.run(spec)
-    rec = run_metrics(run.columns, run.result.status, run.result.t_end, "h")
+    rec = run_metrics(run.columns, run.result.status, run.result.t_end, "h", run.result.effort())
     assert run.result.status == "ok" and rec["t_predictable"] is None
     assert np.nanmax(np.abs(run.columns["error"] - run.columns["error_twin"])) < 1e-6

@@ -69,26 +69,29 @@ def reproducible(rec: dict, key: str) -> bool:
     return key in ("status", "t_end", "config_hash", "t_predictable")
 
 
-def trapezoid(y: np.ndarray, t: np.ndarray) -> float:
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t))) if t.size > 1 else 0.0
+EFFORT_KEYS = ("u_peak", "u_l2sq", "u_l1")
+"""The effort norms, integrated by the solver along the run up to t_end (``pipeline.sim``: SimResult.effort(),
+meta.json's ``effort``): max |u| over the step points and t_end, ∫|u|² dt, ∫|u| dt — not from the output grid."""
 
 
-def run_metrics(columns: Mapping[str, np.ndarray], status: str, t_end: float, config_hash: str) -> dict:
-    """The flat metrics record of one run (keys ``METRIC_KEYS``)."""
+def _number(value) -> float | None:
+    return float(value) if value is not None and np.isfinite(float(value)) else None
+
+
+def run_metrics(columns: Mapping[str, np.ndarray], status: str, t_end: float, config_hash: str,
+                effort: Mapping[str, float | None]) -> dict:
+    """The flat metrics record of one run (keys ``METRIC_KEYS``); ``effort``: {u_peak, u_l2sq, u_l1} of the run
+    (EFFORT_KEYS; None or non-finite → None)."""
     t = np.asarray(columns["t"], dtype=float)
     err = np.asarray(columns["error"], dtype=float)
-    un = np.asarray(columns["u_norm"], dtype=float)
     lyap = np.asarray(columns["lyapunov"], dtype=float)
-    finite = np.isfinite(un)
     steps = np.diff(lyap[np.isfinite(lyap)])
     rec = {
         "status": status,
         "t_end": float(t_end),
         **{f"error_t{w}": error_at(t, err, w, t_end) for w in ERROR_TIMES},
         "t_settle": settling_time(t, err, status),
-        "u_peak": float(np.max(un[finite])) if finite.any() else None,
-        "u_l2sq": trapezoid(np.where(finite, un, 0.0) ** 2, t),
-        "u_l1": trapezoid(np.where(finite, un, 0.0), t),
+        **{k: _number(effort[k]) for k in EFFORT_KEYS},
         "drift_max": float(np.nanmax(columns["drift"])) if len(t) else None,
         "lyapunov_max_increase": float(max(0.0, steps.max())) if steps.size else 0.0,
         "t_predictable": (divergence_time(t, err, columns["error_twin"], t_end) if "error_twin" in columns

@@ -8,6 +8,8 @@ arrays; ``u`` has length 3.
     p = [ω]                 u = 0
     p = [ω, c]              u = (c·t, 0, 0): |u| crosses u_max at t* = u_max / c (closed form, for the cap test)
     p = [ω, c, t_s]         as above, and u = (nan, 0, 0) for t ≥ t_s (a law singular from t_s on; ẋ stays finite)
+    p = [ω, c, t_s, a]      u = (c·t, a·x, a·ẋ) (nan in u[0] for t ≥ t_s): on the exact solution from x₀ = (1, 0) with
+                            ω = 1, |u|² = c²t² + a² (closed-form effort integrals through the state)
   project: no-op; drift: 0; error: |x|. Exact solution x(t) = x₀ cos ωt + (ẋ₀/ω) sin ωt.
 
 ``FAM_TEST_S2_FREE`` — free particle on S² (geodesic flow), state x = (q, v), d = 6:
@@ -39,6 +41,9 @@ def osc_field(t, x, p, dx, u):
         u[0] = p[1] * t
     if p.shape[0] > 2 and t >= p[2]:
         u[0] = np.nan
+    if p.shape[0] > 3:
+        u[1] = p[3] * x[0]
+        u[2] = p[3] * x[1]
 
 
 @nb.njit(cache=True)

@@ -85,6 +85,29 @@ def twin_solver(solver):
                    atol=solver.atol / TWIN_FACTOR)
 
 
+def _grid_rows(res: SimResult) -> int:
+    return res.t.size if res.n_grid < 0 else res.n_grid
+
+
+def twin_error(loop: CompiledLoop, result: SimResult, other: SimResult) -> np.ndarray:
+    """The twin's tracking error at the rows of ``result`` (K,): at the output-grid rows the twin's at the same grid
+    points (NaN where the twin has ended); at the end row of a run that stopped off the grid (t_end), the twin's
+    error interpolated linearly on its own rows when they reach t_end, else — the twin ended first, within the same
+    output interval — the twin's error at its own end; NaN if the twin ended at an earlier grid interval."""
+    err = np.full(result.t.size, np.nan)
+    k_run, k_twin = _grid_rows(result), _grid_rows(other)
+    k = min(k_run, k_twin)
+    e_twin = loop.error(other.t, other.x)
+    err[:k] = e_twin[:k]
+    if result.t.size > k_run:  # the end row
+        t_end = result.t[-1]
+        if other.t[-1] >= t_end:
+            err[-1] = np.interp(t_end, other.t, e_twin)
+        elif k_twin == k_run:
+            err[-1] = e_twin[-1]
+    return err
+
+
 def run(spec: RunSpec, progress: bool = False, twin: bool = True) -> Run:
     """Simulate ``spec`` in memory: initial state under its policy, closed loop, integration, observables; with
     ``twin`` also the predictability twin (``twin_solver``), whose tracking error on the same grid is the column
@@ -101,8 +124,5 @@ def run(spec: RunSpec, progress: bool = False, twin: bool = True) -> Run:
     other = None
     if twin:
         other = simulate(loop, x0, spec.horizon, spec.output_dt, twin_solver(spec.solver), spec.controller.u_max)
-        err = np.full(result.t.size, np.nan)
-        k = min(other.t.size, result.t.size)
-        err[:k] = loop.error(other.t[:k], other.x[:k])
-        columns["error_twin"] = err
+        columns["error_twin"] = twin_error(loop, result, other)
     return Run(spec, corrections, tuple(str(w.message) for w in caught), loop, result, u, columns, other)

@@ -61,7 +61,7 @@ def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Calla
     (N, n_p) with ``fam`` given. ``settings``: a BatchSettings.
     Rules (module docstring): summaries at the accepted step times (t = 0 included) on the projected state; breakdown
     when |u| ≥ u_max or u non-finite at a step end (t_breakdown = the crossing located on the dense output; the error
-    summaries are not updated past it, peak_u takes the step-end |u|), or the state turns non-finite, or the step
+    summaries are not updated past it, peak_u is u_max: the single run's u_peak), or the state turns non-finite, or the step
     size collapses; converged iff T is reached and the error is < tol from t_settle on at every step time up to T.
     ``progress(n)`` is called with the number of states finished after each chunk.
     """

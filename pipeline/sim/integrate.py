@@ -17,8 +17,8 @@ from scipy.integrate import solve_ivp
 from ..control import closed_loop as cl
 from ..spec import SolverSpec
 from .rk import (COMPILED_METHODS, N_STATS, REASON_CAP, REASON_CAP0, REASON_MAX_STEPS, REASON_NONFINITE,
-                 REASON_NONFINITE0, REASON_TOO_SMALL, STAT_DRIFT_MAX, STAT_NFEV, STAT_REASON, STAT_REJECTED,
-                 STAT_STEPS, STATUS_NAMES, integrate)
+                 REASON_NONFINITE0, REASON_TOO_SMALL, STAT_DRIFT_END, STAT_DRIFT_MAX, STAT_NFEV, STAT_REASON,
+                 STAT_REJECTED, STAT_STEPS, STAT_U_L1, STAT_U_L2SQ, STAT_U_PEAK, STATUS_NAMES, integrate)
 
 
 @dataclass(frozen=True)
@@ -76,13 +76,26 @@ class CompiledLoop:
 
 @dataclass
 class SimResult:
-    t: np.ndarray  # (K,) output grid up to t_end
-    x: np.ndarray  # (K, n) states on the grid, projected onto the manifold
+    """One run. ``t`` holds the output grid points ≤ t_end and, when t_end is not one of them (a breakdown, a step
+    budget), t_end itself as the last row (its state the solver's state at t_end, projected). The effort norms are
+    integrated along the solution up to t_end (independent of the output grid): ``u_peak`` = max |u| over t = 0, the
+    accepted step ends and t_end (u_max at a cap breakdown), ``u_l2sq`` = ∫₀^t_end |u|² dt, ``u_l1`` = ∫₀^t_end |u| dt."""
+
+    t: np.ndarray  # (K,) output grid up to t_end, then t_end
+    x: np.ndarray  # (K, n) states at t, projected onto the manifold
     drift: np.ndarray  # (K,) distance of the solver's (dense-output) state from the manifold before projection
     status: str  # ok | breakdown | solver_failed | step_limited
     t_end: float
     reason: str = ""
     stats: dict = dc_field(default_factory=dict)
+    u_peak: float = float("nan")
+    u_l2sq: float = float("nan")
+    u_l1: float = float("nan")
+    n_grid: int = -1  # rows of t that are output-grid points (the rest: the end row); -1 = all
+
+    def effort(self) -> dict:
+        """{u_peak, u_l2sq, u_l1} as plain floats (meta.json's ``effort``)."""
+        return {"u_peak": float(self.u_peak), "u_l2sq": float(self.u_l2sq), "u_l1": float(self.u_l1)}
 
 
 def output_grid(horizon: float, dt: float) -> np.ndarray:
@@ -123,16 +136,22 @@ def simulate(loop: CompiledLoop, x0: np.ndarray, horizon: float, output_dt: floa
     grid = output_grid(horizon, output_dt)
     if solver.method in COMPILED_METHODS:
         max_steps = int(getattr(solver, "max_steps", 0) or 0)
-        x_out = np.empty((grid.size, loop.dim))
-        drift_out = np.empty(grid.size)
+        x_out = np.empty((grid.size + 1, loop.dim))  # + the end row
+        drift_out = np.empty(grid.size + 1)
+        x_end = np.empty(loop.dim)
         st = np.zeros(N_STATS)
         status, t_end, n = integrate(loop.fam, loop.p, x0, grid, solver.method, solver.rtol, solver.atol,
-                                     solver.max_step, u_max, max_steps, x_out, drift_out, st)
+                                     solver.max_step, u_max, max_steps, x_out[:-1], drift_out[:-1], st, x_end=x_end)
         stats = {"nfev": int(st[STAT_NFEV]), "njev": 0, "nlu": 0, "steps": int(st[STAT_STEPS]),
                  "rejected": int(st[STAT_REJECTED]), "projection": "every step",
                  "step_drift_max": float(st[STAT_DRIFT_MAX])}
-        res = SimResult(grid[:n].copy(), x_out[:n], drift_out[:n], STATUS_NAMES[status], t_end,
-                        _reason(int(st[STAT_REASON]), u_max, t_end, max_steps), stats)
+        t = grid[:n]
+        if t_end > grid[n - 1] and np.all(np.isfinite(x_end)):
+            x_out[n], drift_out[n] = x_end, st[STAT_DRIFT_END]
+            t = np.append(t, t_end)
+        res = SimResult(t.copy(), x_out[:t.size].copy(), drift_out[:t.size].copy(), STATUS_NAMES[status], t_end,
+                        _reason(int(st[STAT_REASON]), u_max, t_end, max_steps), stats, float(st[STAT_U_PEAK]),
+                        float(st[STAT_U_L2SQ]), float(st[STAT_U_L1]), n)
     else:
         res = _chunked(loop, x0, grid, solver, u_max)
     res.stats["wall_s"] = round(time.perf_counter() - started, 3)
@@ -149,20 +168,31 @@ def _unorm(loop: CompiledLoop, t, x) -> float:
 
 def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
     """scipy solve_ivp in chunks of ``solver.reproject_every`` s, projected between chunks, the cap as a terminal
-    event (pipeline.sim.integrate._chunked)."""
+    event. The effort norms are two quadrature components q̇ = (|u|², |u|), q(0) = 0, appended to the state: solved
+    with it (and error-controlled with it — solve_ivp's error norm covers every component, so they are as accurate as
+    the state; this path makes no claim to scipy's step sequence of the bare state), carried across chunks and never
+    projected; they stop at the event. u_peak: max |u| over t = 0, the solver's step points and the grid points up to
+    t_end, and u_max at a cap breakdown. The end state at t_end (the event's, or the last step's) is the last row."""
     pl = loop
+    d = pl.dim
     x = pl.project(np.asarray(x0, dtype=float))
     if not np.all(np.isfinite(x)):
         return SimResult(grid[:1], x[None, :], np.zeros(1), "breakdown", 0.0, "initial state is non-finite",
-                         {"nfev": 0})
-    if _unorm(pl, 0.0, x) >= u_max:
+                         {"nfev": 0}, np.inf, 0.0, 0.0, 1)
+    u0 = _unorm(pl, 0.0, x)
+    if u0 >= u_max:
         return SimResult(grid[:1], x[None, :], np.zeros(1), "breakdown", 0.0, "|u(0)| ≥ controller.u_max",
-                         {"nfev": 1})
+                         {"nfev": 1}, u0, 0.0, 0.0, 1)
     per_chunk = max(1, int(round(solver.reproject_every / (grid[1] - grid[0])))) if len(grid) > 1 else 1
     bounds = list(range(0, len(grid) - 1, per_chunk)) + [len(grid) - 1]
 
-    def cap(t, y):
-        return u_max - _unorm(pl, t, y)
+    def rhs(t, z):
+        dx, u = pl.field(t, z[:d])
+        un = float(np.linalg.norm(u))
+        return np.concatenate([dx, (un * un, un)])
+
+    def cap(t, z):
+        return u_max - _unorm(pl, t, z[:d])
 
     cap.terminal = True
     cap.direction = -1
@@ -170,29 +200,49 @@ def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
     stats = {"nfev": 0, "njev": 0, "nlu": 0, "chunks": 0, "projection": f"every {solver.reproject_every:g} s",
              "step_drift_max": 0.0}
     status, reason, t_end = "ok", "", float(grid[-1])
+    z = np.concatenate([x, (0.0, 0.0)])
+    peak, end = u0, None  # end: (t_end, raw state) of a run that stopped off the grid
     for i0, i1 in zip(bounds[:-1], bounds[1:]):
-        sol = solve_ivp(pl.rhs, (grid[i0], grid[i1]), x, method=solver.method, t_eval=grid[i0 + 1: i1 + 1],
-                        rtol=solver.rtol, atol=solver.atol, events=cap, max_step=solver.max_step)
+        sol = solve_ivp(rhs, (grid[i0], grid[i1]), z, method=solver.method, dense_output=True, rtol=solver.rtol,
+                        atol=solver.atol, events=cap, max_step=solver.max_step)
         for key in ("nfev", "njev", "nlu"):
             stats[key] += int(getattr(sol, key))
         stats["chunks"] += 1
-        if sol.y.shape[1]:
-            ts.append(sol.t)
-            xs.append(pl.project(sol.y.T))
-            drifts.append(pl.drift(sol.y.T))
+        steps = sol.y[:, 1:-1] if sol.status == 1 else sol.y[:, 1:]  # accepted step ends (not the event point)
+        if steps.shape[1] and np.all(np.isfinite(steps)):
+            peak = max(peak, float(np.max(np.linalg.norm(pl.control(sol.t[1:1 + steps.shape[1]], steps[:d].T),
+                                                         axis=-1))))
+        pts = grid[i0 + 1: i1 + 1]
+        pts = pts[pts <= sol.t[-1]]
+        if pts.size and sol.sol is not None:
+            raw = sol.sol(pts)
+            ts.append(pts)
+            xs.append(pl.project(raw[:d].T))
+            drifts.append(pl.drift(raw[:d].T))
+            if np.all(np.isfinite(raw)):
+                peak = max(peak, float(np.max(np.linalg.norm(pl.control(pts, raw[:d].T), axis=-1))))
         if sol.status == -1:
             status, reason = "solver_failed", str(sol.message)
-            t_end = float(sol.t[-1]) if sol.t.size else float(grid[i0])
+            t_end, z = float(sol.t[-1]), sol.y[:, -1]
+            end = (t_end, z)
             break
         if sol.status == 1:
-            t_end = float(sol.t_events[0][0])
+            t_end, z = float(sol.t_events[0][0]), sol.y_events[0][0]
             status, reason = "breakdown", _breakdown_reason(u_max, t_end)
+            peak, end = max(peak, u_max), (t_end, z)
             break
-        if not np.all(np.isfinite(sol.y[:, -1])):
+        if not np.all(np.isfinite(sol.y[:, -1])):  # the norms stop at the last finite chunk end
             status, reason, t_end = "breakdown", "state became non-finite", float(grid[i1])
+            peak = np.inf
             break
-        stats["step_drift_max"] = max(stats["step_drift_max"], float(pl.drift(sol.y[:, -1])))
-        x = pl.project(sol.y[:, -1])
+        stats["step_drift_max"] = max(stats["step_drift_max"], float(pl.drift(sol.y[:d, -1])))
+        z = np.concatenate([pl.project(sol.y[:d, -1]), sol.y[d:, -1]])
     t_all, x_all, d_all = np.concatenate(ts), np.concatenate(xs), np.concatenate(drifts)
     keep = t_all <= t_end + 1e-12
-    return SimResult(t_all[keep], x_all[keep], d_all[keep], status, t_end, reason, stats)
+    t_all, x_all, d_all = t_all[keep], x_all[keep], d_all[keep]
+    n_grid = t_all.size
+    if end is not None and end[0] > t_all[-1] and np.all(np.isfinite(end[1])):
+        t_all = np.append(t_all, end[0])
+        x_all = np.vstack([x_all, pl.project(end[1][:d])[None, :]])
+        d_all = np.append(d_all, pl.drift(end[1][:d]))
+    return SimResult(t_all, x_all, d_all, status, t_end, reason, stats, peak, float(z[d]), float(z[d + 1]), n_grid)

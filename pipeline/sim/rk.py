@@ -12,13 +12,24 @@ Per accepted step, in this order (the semantics of scipy's stepping loop as the 
 
 1. cap: u at the step end (t_new, y_new) — the last stage, before projection. If |u| ≥ u_max or u is non-finite,
    the crossing of |u| = u_max is located on the step's dense output by Brent's method (scipy's brentq, xtol 1e-12,
-   rtol 4·eps) → status ``breakdown``, t_end = the crossing;
+   rtol 4·eps) → status ``breakdown``, t_end = the crossing; the end state is the dense output at t_end
+   (projected), the step is redone from (t_old, y_old) with h = t_end − t_old for the effort norms (below), and
+   u_peak ← u_max (the event is |u(t_end)| = u_max);
 2. grid points in (t_old, t_end]: raw states from the dense output → ``drift`` (distance from the manifold), then
    projected → the reported states;
-3. a non-finite step-end state → ``breakdown`` at t_new;
-4. step_drift_max ← max(step_drift_max, drift(y_new)); y ← project(y_new); f ← field(t_new, y) (the FSAL
-   derivative refreshed at the projected state, counted in nfev);
-5. max_steps > 0 accepted steps before the horizon → ``step_limited``.
+3. a non-finite step-end state → ``breakdown`` at t_new (the effort norms stop at t_old; no end state);
+4. effort norms: ∫|u|² dt += h Σ_i b_i |u_i|², ∫|u| dt += h Σ_i b_i |u_i| (|u_i| at the step's stages, b_i its RK
+   weights); u_peak ← max(u_peak, |u(t_new, y_new)|);
+5. step_drift_max ← max(step_drift_max, drift(y_new)); y ← project(y_new); f ← field(t_new, y) (the FSAL
+   derivative refreshed at the projected state, counted in nfev; its |u| is stage 0 of the next step);
+6. max_steps > 0 accepted steps before the horizon → ``step_limited``.
+
+The effort norms are the quadrature states q̇ = (|u|², |u|), q(0) = 0, integrated with the state by the same RK
+method on the same steps — exactly, since q does not enter the field: q_new = q + h Σ b_i g(t + c_i h, Y_i). They are
+left out of the error norm and of the projection, so the accepted-step sequence is the one without them (scipy's),
+and they are independent of the output grid. Their accuracy is the method's order on the state's steps (on the
+partial last step of a cap breakdown too: there |u| ≤ u_max by the event's definition, stage values above it —
+Brent's tolerance, a law singular at the event — count as u_max).
 
 |u(0)| ≥ u_max (or non-finite) at the projected initial state, or a non-finite initial state → ``breakdown`` at t = 0.
 A step size below max(10·spacing(t), h_min) → ``solver_failed`` (scipy's "required step size is less than spacing
@@ -31,7 +42,9 @@ Statistics (``stats_out``, float64 of length ``N_STATS``): [STAT_NFEV] rhs evalu
 stages, initial-step probe, FSAL refresh, DOP853's three extra dense-output stages — made only on steps that need
 the dense output, where scipy's stepping loop makes them on every step —, and the cap root finder),
 [STAT_STEPS] accepted steps, [STAT_REJECTED] rejected step attempts, [STAT_DRIFT_MAX] largest drift at a step end
-before projection, [STAT_REASON] a ``REASON_*`` code.
+before projection, [STAT_REASON] a ``REASON_*`` code, and the run's effort norms over [0, t_end]: [STAT_U_PEAK]
+max |u| over t = 0, the accepted step ends and the event point, [STAT_U_L2SQ] ∫|u|² dt, [STAT_U_L1] ∫|u| dt; and
+[STAT_DRIFT_END] the drift of the end state before projection.
 """
 from __future__ import annotations
 
@@ -51,8 +64,9 @@ STATUS_NAMES = ("ok", "breakdown", "solver_failed", "step_limited")
 
 REASON_NONE, REASON_CAP0, REASON_NONFINITE0, REASON_CAP, REASON_NONFINITE, REASON_TOO_SMALL, REASON_MAX_STEPS = range(7)
 
-STAT_NFEV, STAT_STEPS, STAT_REJECTED, STAT_DRIFT_MAX, STAT_REASON = range(5)
-N_STATS = 5
+(STAT_NFEV, STAT_STEPS, STAT_REJECTED, STAT_DRIFT_MAX, STAT_REASON, STAT_U_PEAK, STAT_U_L2SQ, STAT_U_L1,
+ STAT_DRIFT_END) = range(9)
+N_STATS = 9
 
 DOP853, RK45, RK23 = 0, 1, 2
 METHOD_CODES = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23}
@@ -157,9 +171,9 @@ def _initial_step(fam, p, t0, y0, f0, t_bound, max_step, err_order_exp, rtol, at
 
 
 @nb.njit(cache=True)
-def _rk_step(fam, p, t, y, h, A, B, C, n_stages, K, y_new, ytmp, u):
+def _rk_step(fam, p, t, y, h, A, B, C, n_stages, K, y_new, ytmp, u, g):
     """scipy ``rk_step``: K[0] = f(t, y) on entry; stages into K[1..s-1], y_new, K[s] = f(t + h, y_new);
-    u = u(t + h, y_new)."""
+    u = u(t + h, y_new); g[s] = |u| at stage s = 1..s-1 (g[0], |u(t, y)|, is the caller's)."""
     n = y.shape[0]
     for s in range(1, n_stages):
         for i in range(n):
@@ -168,6 +182,7 @@ def _rk_step(fam, p, t, y, h, A, B, C, n_stages, K, y_new, ytmp, u):
                 acc += K[j, i] * A[s, j]
             ytmp[i] = y[i] + acc * h
         cl.field(fam, t + C[s] * h, ytmp, p, K[s], u)
+        g[s] = _unorm(u)
     for i in range(n):
         acc = 0.0
         for j in range(n_stages):
@@ -347,6 +362,24 @@ def _locate_cap(fam, p, a, b, u_max, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp,
 
 
 @nb.njit(cache=True)
+def _effort_step(B, g, n_stages, h, cap, stats):
+    """Adds one step's effort quadratures h Σ_i b_i |u_i|² and h Σ_i b_i |u_i| (|u_i| = g[i] at the stages) to
+    stats[STAT_U_L2SQ], stats[STAT_U_L1]: the step's own RK weights, i.e. the quadrature states q̇ = (|u|², |u|)
+    integrated with the state by the same method (exactly: q does not enter the field). Stage values above ``cap``
+    are taken as cap (the partial step up to the cap event, on which |u| ≤ u_max by the event's definition)."""
+    a2 = 0.0
+    a1 = 0.0
+    for j in range(n_stages):
+        v = g[j]
+        if not (v <= cap):
+            v = cap
+        a2 += B[j] * v * v
+        a1 += B[j] * v
+    stats[STAT_U_L2SQ] += h * a2
+    stats[STAT_U_L1] += h * a1
+
+
+@nb.njit(cache=True)
 def _record(summ, t, err, un, tol, steps):
     """Batch bookkeeping at a step time (pipeline.sim.batch._Tracker.record)."""
     below = err < tol
@@ -368,9 +401,10 @@ def _record(summ, t, err, un, tol, steps):
 
 @nb.njit(cache=True)
 def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, h_min, h_fixed, u_max,
-           max_steps, x_out, drift_out, stats, tol, summ):
+           max_steps, x_out, drift_out, x_end, stats, tol, summ):
     """The stepping core for one initial state (module docstring). Grid output into x_out/drift_out (grid[0] = t0;
-    a grid of length 1 gives no output beyond t0); the batch summaries into ``summ`` when it has length N_SUMMARY.
+    a grid of length 1 gives no output beyond t0), the projected state at t_end into x_end (d,) (NaN when there is
+    none: a non-finite state); the batch summaries into ``summ`` when it has length N_SUMMARY.
     Single runs pass an empty summ. h_fixed > 0: fixed steps of that size, every step accepted (convergence tests).
     Returns (status, t_end, n_filled)."""
     A, B, C, E, E3, A_ex, C_ex, P, D = tab
@@ -386,10 +420,14 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
     ytmp = np.empty(n)
     dxtmp = np.empty(n)
     u = np.empty(3)
+    u0 = np.empty(3)  # u at (t, y): the FSAL refresh's control (stage 0 of the next step)
+    g = np.empty(n_stages)  # |u| at the stages of the current step
     n_grid = grid.shape[0]
     track = summ.shape[0] == N_SUMMARY  # a runtime test, not a literal: one compiled _solve for both uses
     for j in range(N_STATS):
         stats[j] = 0.0
+    for i in range(n):
+        x_end[i] = np.nan
     if track:
         summ[S_T_BREAKDOWN] = np.nan
         summ[S_FINAL_ERROR] = np.nan
@@ -414,12 +452,17 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
     k = 1
     if not _all_finite(y):
         status, reason, t_end = BREAKDOWN, REASON_NONFINITE0, t
+        stats[STAT_U_PEAK] = np.inf
         if track:
             summ[S_PEAK_U] = np.inf
     else:
+        for i in range(n):
+            x_end[i] = y[i]
         cl.field(fam, t, y, p, K[0], u)
         stats[STAT_NFEV] += 1
         un = _unorm(u)
+        g[0] = un
+        stats[STAT_U_PEAK] = un
         if track:
             _record(summ, t, cl.error(fam, t, y, p), un, tol, steps)
         if not (un < u_max):
@@ -458,7 +501,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
                 t_new = t_bound
             h = t_new - t
             h_abs = abs(h)
-            _rk_step(fam, p, t, y, h, A, B, C, n_stages, K, y_new, ytmp, u)
+            _rk_step(fam, p, t, y, h, A, B, C, n_stages, K, y_new, ytmp, u, g)
             stats[STAT_NFEV] += n_stages
             if h_fixed > 0:
                 accepted = True
@@ -498,6 +541,17 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
                 stats[STAT_NFEV] += A_ex.shape[0]
             t_cut = _locate_cap(fam, p, t_old, t, u_max, kind, t_old, h, y, F, n_f, ytmp, dxtmp, u, stats)
             status, reason, t_end = BREAKDOWN, REASON_CAP, t_cut
+            # the state at the event (dense output, as the grid rows) and the effort up to it: the step redone from
+            # (t_old, y) with h = t_cut − t_old, its stage |u| capped at u_max; |u(t_end)| = u_max is the peak
+            _dense_eval(kind, t_cut, t_old, h, y, F, n_f, x_end)
+            stats[STAT_DRIFT_END] = cl.drift(fam, x_end, p)
+            cl.project(fam, x_end, p)
+            if t_cut > t_old:
+                _rk_step(fam, p, t_old, y, t_cut - t_old, A, B, C, n_stages, K, y_new, ytmp, u, g)
+                stats[STAT_NFEV] += n_stages
+                _effort_step(B, g, n_stages, t_cut - t_old, u_max, stats)
+            if u_max > stats[STAT_U_PEAK]:
+                stats[STAT_U_PEAK] = u_max
         while k < n_grid and grid[k] <= t_cut:
             if n_f == 0:
                 n_f = _dense_prepare(fam, p, kind, t_old, h, y, y_new, K, A_ex, C_ex, P, D, n_stages, F, ytmp, u)
@@ -511,23 +565,31 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
             k += 1
         if status != OK:
             if track:
-                if un > summ[S_PEAK_U]:
-                    summ[S_PEAK_U] = un
+                summ[S_PEAK_U] = stats[STAT_U_PEAK]
                 summ[S_STEPS] = steps
             break
-        if not _all_finite(y_new):
+        if not _all_finite(y_new):  # the effort norms stop at t_old, the last finite state; no end state
             status, reason, t_end = BREAKDOWN, REASON_NONFINITE, t
+            stats[STAT_U_PEAK] = np.inf
+            for i in range(n):
+                x_end[i] = np.nan
             if track:
                 summ[S_PEAK_U] = np.inf
                 summ[S_STEPS] = steps
             break
+        _effort_step(B, g, n_stages, h, np.inf, stats)
+        if un > stats[STAT_U_PEAK]:
+            stats[STAT_U_PEAK] = un
         dr = cl.drift(fam, y_new, p)
         if dr > stats[STAT_DRIFT_MAX]:
             stats[STAT_DRIFT_MAX] = dr
+        stats[STAT_DRIFT_END] = dr
         cl.project(fam, y_new, p)
         for i in range(n):
             y[i] = y_new[i]
-        cl.field(fam, t, y, p, K[0], dxtmp)  # FSAL refresh at the projected state (its u is not needed)
+            x_end[i] = y_new[i]
+        cl.field(fam, t, y, p, K[0], u0)  # FSAL refresh at the projected state; its |u| is stage 0 of the next step
+        g[0] = _unorm(u0)
         stats[STAT_NFEV] += 1
         if track:
             _record(summ, t, cl.error(fam, t, y, p), un, tol, steps)
@@ -559,10 +621,10 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
 
 @nb.njit(cache=True)
 def _integrate_kernel(fam, p, x0, grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, h_fixed, u_max, max_steps,
-                      x_out, drift_out, stats_out):
+                      x_out, drift_out, x_end, stats_out):
     no_summary = np.empty(0)
     return _solve(fam, p, x0, grid[grid.shape[0] - 1], grid, tab, kind, err_exp, ctrl, rtol, atol, max_step, 0.0,
-                  h_fixed, u_max, max_steps, x_out, drift_out, stats_out, 0.0, no_summary)
+                  h_fixed, u_max, max_steps, x_out, drift_out, x_end, stats_out, 0.0, no_summary)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -583,10 +645,11 @@ def _batch_kernel(fam, P, X0, horizon, tab, kind, err_exp, ctrl, rtol, atol, max
         grid = np.zeros(1)
         x_out = np.empty((1, d))
         drift_out = np.empty(1)
+        x_end = np.empty(d)
         stats = np.empty(N_STATS)
         row = np.empty(N_SUMMARY)
         _solve(fam, p, x0, horizon, grid, tab_i, kind, err_exp, ctrl_i, rtol, atol, max_step, h_min, 0.0, u_max,
-               max_steps, x_out, drift_out, stats, tol, row)
+               max_steps, x_out, drift_out, x_end, stats, tol, row)
         summ[i, :] = row
 
 
@@ -600,11 +663,13 @@ def _method(method) -> Tableau:
 
 
 def integrate(fam, p, x0, grid, method, rtol, atol, max_step, u_max, max_steps, x_out, drift_out, stats_out,
-              h_fixed: float = 0.0):
+              h_fixed: float = 0.0, x_end=None):
     """One run of family ``fam`` (parameters ``p``) from x0 over [grid[0], grid[-1]] (compiled; module docstring).
 
     Writes the projected states on the grid into ``x_out`` (len(grid), d), their drift before projection into
-    ``drift_out`` (len(grid),) (drift_out[0] = 0: x0 is projected), statistics into ``stats_out`` (N_STATS,).
+    ``drift_out`` (len(grid),) (drift_out[0] = 0: x0 is projected), statistics and effort norms into ``stats_out``
+    (N_STATS,), and (if given) the projected state at t_end into ``x_end`` (d,) (NaN if the state became non-finite;
+    its drift is stats_out[STAT_DRIFT_END]).
     ``method``: "DOP853" | "RK45" | "RK23" or its code; max_steps 0 = no budget; h_fixed > 0 = fixed step (tests).
     Returns (status code, t_end, n_filled): rows [0, n_filled) of x_out/drift_out are the grid points ≤ t_end.
     """
@@ -616,15 +681,17 @@ def integrate(fam, p, x0, grid, method, rtol, atol, max_step, u_max, max_steps, 
         raise ValueError(f"integrate: x0 {x0.shape} and grid {grid.shape} must be 1-D (grid non-empty)")
     if np.any(np.diff(grid) <= 0):
         raise ValueError("integrate: the grid must be strictly increasing")
+    if x_end is None:
+        x_end = np.empty(x0.size)
     for name, arr, shape in (("x_out", x_out, (grid.size, x0.size)), ("drift_out", drift_out, (grid.size,)),
-                             ("stats_out", stats_out, (N_STATS,))):
+                             ("x_end", x_end, (x0.size,)), ("stats_out", stats_out, (N_STATS,))):
         if not (isinstance(arr, np.ndarray) and arr.dtype == np.float64 and arr.flags.c_contiguous
                 and arr.shape == shape):
             raise ValueError(f"integrate: {name} must be a C-contiguous float64 array of shape {shape}")
     rtol, max_step = _validated(rtol, atol, max_step)
     status, t_end, n_filled = _integrate_kernel(
         int(fam), np.ascontiguousarray(p, dtype=np.float64), x0, grid, tb.arrays, tb.kind, tb.err_exp, _CONTROL,
-        rtol, float(atol), max_step, float(h_fixed), float(u_max), int(max_steps), x_out, drift_out, stats_out)
+        rtol, float(atol), max_step, float(h_fixed), float(u_max), int(max_steps), x_out, drift_out, x_end, stats_out)
     return int(status), float(t_end), int(n_filled)
 
 

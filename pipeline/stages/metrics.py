@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.run_metrics import METRIC_KEYS, reproducible, run_metrics
+from ..analysis.run_metrics import EFFORT_KEYS, METRIC_KEYS, reproducible, run_metrics
 from ..plots.tables import fmt, to_csv, to_latex, to_markdown
 from . import io
 from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
@@ -40,10 +40,15 @@ def compute(run_dirs: dict[str, Path], with_plots: bool) -> tuple[dict[str, dict
     out, plots = {}, {}
     for run_id, d in run_dirs.items():
         meta, traj = load_run(d)
+        effort = meta.get("effort")
+        if not isinstance(effort, dict) or not all(
+                k in effort and (effort[k] is None or isinstance(effort[k], (int, float))) for k in EFFORT_KEYS):
+            raise BadInput(f"{d / 'meta.json'}: key 'effort' missing or without numbers {', '.join(EFFORT_KEYS)} "
+                           f"(a run from before the solver's effort norms: simulate it again)")
         cols = {c: traj[c].to_numpy() for c in traj.columns}
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # e.g. "All-NaN slice" of a trajectory that is all NaN
-            out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
+            out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"], effort)
         if with_plots:
             t = cols["t"]
             stride = max(1, int(round(PLOT_STEP / (t[1] - t[0])))) if t.size > 1 else 1

@@ -5,7 +5,8 @@
     python -m pipeline.stages.simulate -m experiment=s2_run1 controller.kp=1,2,4     # Hydra multirun (a sweep)
 
 Writes into the Hydra output dir (``results/runs/<run_id>/`` for a single run): ``trajectory.parquet`` and, last,
-``meta.json`` (resolved config, status, solver statistics, initial-state corrections, provenance). The folder is
+``meta.json`` (resolved config, status, the effort norms u_peak/u_l2sq/u_l1 integrated by the solver, solver
+statistics, initial-state corrections, provenance). The folder is
 written aside and swapped into place only when the run finished (``cli.stage_task``). Bad config values end the run
 with one line on stderr and exit status 2 before anything is written (``cli.run_hydra``, every job of a multirun).
 
@@ -49,6 +50,7 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False) -> dict:
         "status": result.status,
         "t_end": result.t_end,
         "reason": result.reason,
+        "effort": result.effort(),
         "solver_stats": result.stats,
         "initial_state_corrections": sim.corrections,
         "config": cfg_plain,

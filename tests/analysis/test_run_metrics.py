@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pipeline.analysis.run_metrics import METRIC_KEYS, error_at, run_metrics, settling_time, trapezoid
+from pipeline.analysis.run_metrics import METRIC_KEYS, error_at, run_metrics, settling_time
 
 
 def test_settling_time_of_an_exponential_is_log_1000():
@@ -20,23 +20,26 @@ def test_settling_time_is_none_if_error_returns_or_run_broke_down():
     assert settling_time(t, np.exp(-t), "breakdown") is None
 
 
-def test_effort_integrals_match_closed_forms():
-    """∫₀² 1 dt = 2, ∫₀² t² dt = 8/3 (trapezoid on 2001 points, error ≤ 1e-6)."""
-    t = np.linspace(0, 2, 2001)
-    assert abs(trapezoid(np.ones_like(t), t) - 2) < 1e-12
-    assert abs(trapezoid(t**2, t) - 8 / 3) < 1e-6
+def test_effort_norms_are_the_solvers_not_the_grids():
+    """u_peak, u_l2sq, u_l1 are the run's (integrated by the solver up to t_end, tests/sim/test_effort.py), not
+    sums over the u_norm column: a grid that misses the peak does not change them; a non-finite norm is None."""
+    t = np.linspace(0, 1, 11)
+    cols = {"t": t, "error": np.ones_like(t), "u_norm": np.ones_like(t), "drift": np.zeros_like(t),
+            "lyapunov": np.zeros_like(t)}
+    rec = run_metrics(cols, "breakdown", 1.0, "h", {"u_peak": 1e6, "u_l2sq": 2.5e9, "u_l1": 6.3e3})
+    assert (rec["u_peak"], rec["u_l2sq"], rec["u_l1"]) == (1e6, 2.5e9, 6.3e3)
+    rec = run_metrics(cols, "breakdown", 0.0, "h", {"u_peak": float("inf"), "u_l2sq": None, "u_l1": 0.0})
+    assert (rec["u_peak"], rec["u_l2sq"], rec["u_l1"]) == (None, None, 0.0)
 
 
 def test_metrics_record_has_exactly_the_convention_keys_and_nulls_past_t_end():
     t = np.linspace(0, 5, 501)
     cols = {"t": t, "error": np.exp(-t), "u_norm": 1 + t, "drift": np.zeros_like(t),
             "lyapunov": np.r_[np.linspace(1, 0, 500), 0.25]}
-    rec = run_metrics(cols, "breakdown", 5.0, "abc")
+    rec = run_metrics(cols, "breakdown", 5.0, "abc", {"u_peak": 6.0, "u_l2sq": (6**3 - 1) / 3, "u_l1": 17.5})
     assert tuple(rec) == METRIC_KEYS
     assert rec["error_t10"] is None and rec["error_t20"] is None
     assert abs(rec["error_t2"] - np.exp(-2)) < 1e-4
-    assert rec["u_peak"] == 6.0
-    assert abs(rec["u_l2sq"] - (6**3 - 1) / 3) < 1e-3  # ∫₀⁵ (1+t)² dt
     assert abs(rec["lyapunov_max_increase"] - 0.25) < 1e-12
     assert error_at(t, cols["error"], 6.0, 5.0) is None
 

@@ -4,6 +4,7 @@ report alike. Table-driven, one table per class of the issue; in-process through
 ``python -m pipeline.stages.<stage>`` uses (``simulate.cli``, ``sweep.cli``, ``<stage>.main``)."""
 from __future__ import annotations
 
+import json
 import shutil
 import sys
 from pathlib import Path
@@ -399,6 +400,14 @@ def _text(text):
     return lambda p: p.write_text(text)
 
 
+def _meta_without(key):
+    def f(p: Path):
+        meta = json.loads(p.read_text())
+        del meta[key]
+        p.write_text(json.dumps(meta))
+    return f
+
+
 TRAJ, META, METRICS = f"runs/{VICTIM}/trajectory.parquet", f"runs/{VICTIM}/meta.json", "metrics.json"
 SUMMARY, OUTCOMES = "sweeps/tiny/summary.json", "sweeps/tiny/outcomes.parquet"
 CLASS6 = [
@@ -410,6 +419,7 @@ CLASS6 = [
     ("metrics", META, _text(""), "not valid JSON"),
     ("metrics", META, _text("[]"), "expected a JSON object"),
     ("metrics", META, _text('{"status": "ok"}'), "key 't_end' missing"),
+    ("metrics", META, _meta_without("effort"), "key 'effort' missing"),
     ("figures", TRAJ, _truncate, "not a readable parquet file"),
     ("figures", TRAJ, _drop("gamma_x"), "cannot draw its figures"),
     ("figures", META, _text("{"), "not valid JSON"),
