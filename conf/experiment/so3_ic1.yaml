@@ -1,7 +1,9 @@
 # @package _global_
 # Paper, section "AGAT for an SMS on a Lie group", Remark 1, initial condition (i) (figures fig7-fig9).
 # R(0) as printed is orthogonal with det +1 (rows are unit vectors of 3-4-5 triangles). The paper states no horizon;
-# T = 20 s on a 1 ms output grid. The inertia reading is a config group (inertia=default | inertia=alt_0p2).
+# T = 60 s on a 1 ms output grid: the paper-figure reproductions (entries, ‖u‖) show the first 20 s; the runs go on
+# so that each settles below 1e-3 rad (t_settle; the gains are overdamped). The inertia reading is a config group
+# (inertia=default | inertia=alt_0p2).
 defaults:
   - /inertia: default
 experiment:
@@ -18,5 +20,5 @@ controller:
   kp: 1.0                 # not given in the paper for SO(3); P carries the gain
   f_diss: [-3.5, -3.5, -3.7]
   p: [4.0, 4.5, 4.2]
-horizon: 20.0
+horizon: 60.0
 output_dt: 0.001
