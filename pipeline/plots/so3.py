@@ -5,6 +5,16 @@ from . import style
 
 LAW_LABELS = {"agat_lie": "proposed (thm2eqn)", "bullo_murray": "Bullo–Murray (132)"}
 
+PAPER_WINDOW = 20.0
+"""s: the reproductions of the paper's figures (entries fig7/fig8, ‖u‖ fig9/fig10, linear axes) show [0, 20 s], the
+transient the paper compares; the runs go on to their horizon (60 s, so each settles below 1e-3 rad) and the
+error/‖u‖ figures on log axes (``*_compare``, ``error_effort``) show all of it."""
+
+
+def _window(meta: dict, traj, t_max: float = PAPER_WINDOW):
+    """(meta, the rows with t ≤ t_max)."""
+    return meta, traj[traj["t"] <= t_max + 1e-9]
+
 
 def figures(run_id: str, meta: dict, traj) -> dict:
     """Per run: error (log) and ‖u‖ (log) against t."""
@@ -23,7 +33,8 @@ def entries_figure(series: dict, entries=((1, 1), (1, 2))):
             ax.plot(first["t"], first[f"R_ref_{i}{j}"], color=style.REF_COLOR, label="reference")
             for (label, (meta, traj)), c in zip(series.items(), colors):
                 ax.plot(traj["t"], traj[f"R_{i}{j}"], color=c, label=label, linestyle="-" if c == colors[0] else "--")
-                style.mark_end(ax, meta["t_end"], meta["status"])
+                if meta["t_end"] <= traj["t"].iloc[-1] + 1e-9:
+                    style.mark_end(ax, meta["t_end"], meta["status"])
             ax.set_ylabel(f"$R_{{{i}{j}}}$")
         axes[0].legend(loc="best", frameon=False, ncol=1)
         axes[-1].set_xlabel(r"$t$ [s]")
@@ -38,7 +49,8 @@ def effort_figure(series: dict):
     with style.plt.rc_context(style.STYLE):
         for (label, (meta, traj)), c in zip(series.items(), colors):
             axes[0].plot(traj["t"], traj["u_norm"], color=c, label=label)
-            style.mark_end(axes[0], meta["t_end"], meta["status"])
+            if meta["t_end"] <= traj["t"].iloc[-1] + 1e-9:
+                style.mark_end(axes[0], meta["t_end"], meta["status"])
         axes[0].set_ylabel(r"$\|u\|_2$")
         axes[0].set_xlabel(r"$t$ [s]")
         axes[0].legend(loc="upper right", frameon=False)
@@ -46,8 +58,8 @@ def effort_figure(series: dict):
 
 
 def group_figures(runs: dict) -> dict:
-    """Per experiment: ``<exp>_entries`` (fig7–fig8), ``<exp>_effort`` (fig9 for so3_ic1, fig10 for so3_ic2) and
-    ``<exp>_compare`` (error and ‖u‖ on log scales)."""
+    """Per experiment: ``<exp>_entries`` (fig7–fig8) and ``<exp>_effort`` (fig9 for so3_ic1, fig10 for so3_ic2) over
+    the paper's window [0, PAPER_WINDOW], and ``<exp>_compare`` (error and ‖u‖ on log scales) over the whole run."""
     by_exp: dict[str, dict] = {}
     for run_id, (meta, traj) in runs.items():
         exp, ctrl = run_id.split("-", 1)
@@ -55,8 +67,9 @@ def group_figures(runs: dict) -> dict:
     out = {}
     for exp, series in by_exp.items():
         series = dict(sorted(series.items()))
-        out[f"{exp}_entries"] = entries_figure(series)
-        out[f"{exp}_effort"] = effort_figure(series)
+        window = {lab: _window(m, tr) for lab, (m, tr) in series.items()}
+        out[f"{exp}_entries"] = entries_figure(window)
+        out[f"{exp}_effort"] = effort_figure(window)
         out[f"{exp}_compare"] = style.error_effort_figure(
             {lab: style.series(m, tr) for lab, (m, tr) in series.items()})
     return out

@@ -79,7 +79,7 @@ class SimResult:
     """One run. ``t`` holds the output grid points ≤ t_end and, when t_end is not one of them (a breakdown, a step
     budget), t_end itself as the last row (its state the solver's state at t_end, projected). The effort norms are
     integrated along the solution up to t_end (independent of the output grid): ``u_peak`` = max |u| over t = 0, the
-    accepted step ends and t_end (u_max at a cap breakdown), ``u_l2sq`` = ∫₀^t_end |u|² dt, ``u_l1`` = ∫₀^t_end |u| dt."""
+    accepted step ends, the steps' interior maxima and t_end (u_max at a cap breakdown), ``u_l2sq`` = ∫₀^t_end |u|² dt, ``u_l1`` = ∫₀^t_end |u| dt."""
 
     t: np.ndarray  # (K,) output grid up to t_end, then t_end
     x: np.ndarray  # (K, n) states at t, projected onto the manifold
@@ -166,13 +166,39 @@ def _unorm(loop: CompiledLoop, t, x) -> float:
     return n if np.isfinite(n) else np.inf
 
 
+PEAK_SAMPLES = 8
+"""Points per solver step at which the solve_ivp path samples |u| on the dense output for u_peak."""
+
+
+def _dense_peak(pl: CompiledLoop, dense, t_steps: np.ndarray) -> float:
+    """max |u| along a solve_ivp solution (dense output ``dense`` over its step points ``t_steps``; at an event the
+    last point is the event): sampled at the step points and PEAK_SAMPLES points inside each step (independent of the
+    output grid), the best sample refined by a bounded scalar search between its neighbours (xatol 1e-12 s)."""
+    from scipy.optimize import minimize_scalar
+
+    frac = np.arange(PEAK_SAMPLES + 1) / PEAK_SAMPLES
+    tau = np.unique(np.concatenate([t_steps[0] + frac * 0, *(a + frac * (b - a)
+                                                           for a, b in zip(t_steps[:-1], t_steps[1:]))]))
+    d = pl.dim
+    un = np.linalg.norm(pl.control(tau, dense(tau)[:d].T), axis=-1)
+    un = np.where(np.isfinite(un), un, np.inf)
+    k = int(np.argmax(un))
+    best = float(un[k])
+    if 0 < k < tau.size - 1 and np.isfinite(best):
+        res = minimize_scalar(lambda s: -float(np.linalg.norm(pl.control(s, dense(s)[:d]))),
+                              bounds=(tau[k - 1], tau[k + 1]), method="bounded", options={"xatol": 1e-12})
+        if np.isfinite(res.fun):
+            best = max(best, -float(res.fun))
+    return best
+
+
 def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
     """scipy solve_ivp in chunks of ``solver.reproject_every`` s, projected between chunks, the cap as a terminal
     event. The effort norms are two quadrature components q̇ = (|u|², |u|), q(0) = 0, appended to the state: solved
     with it (and error-controlled with it — solve_ivp's error norm covers every component, so they are as accurate as
     the state; this path makes no claim to scipy's step sequence of the bare state), carried across chunks and never
-    projected; they stop at the event. u_peak: max |u| over t = 0, the solver's step points and the grid points up to
-    t_end, and u_max at a cap breakdown. The end state at t_end (the event's, or the last step's) is the last row."""
+    projected; they stop at the event. u_peak: max |u| along the solver's dense output up to t_end (``_dense_peak``),
+    and u_max at a cap breakdown. The end state at t_end (the event's, or the last step's) is the last row."""
     pl = loop
     d = pl.dim
     x = pl.project(np.asarray(x0, dtype=float))
@@ -208,10 +234,9 @@ def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
         for key in ("nfev", "njev", "nlu"):
             stats[key] += int(getattr(sol, key))
         stats["chunks"] += 1
-        steps = sol.y[:, 1:-1] if sol.status == 1 else sol.y[:, 1:]  # accepted step ends (not the event point)
-        if steps.shape[1] and np.all(np.isfinite(steps)):
-            peak = max(peak, float(np.max(np.linalg.norm(pl.control(sol.t[1:1 + steps.shape[1]], steps[:d].T),
-                                                         axis=-1))))
+        if sol.sol is not None and sol.t.size > 1:
+            pk = _dense_peak(pl, sol.sol, sol.t)
+            peak = max(peak, min(pk, u_max) if sol.status == 1 else pk)  # up to an event: |u| ≤ u_max (root tol.)
         pts = grid[i0 + 1: i1 + 1]
         pts = pts[pts <= sol.t[-1]]
         if pts.size and sol.sol is not None:
@@ -219,8 +244,6 @@ def _chunked(loop: CompiledLoop, x0, grid, solver, u_max) -> SimResult:
             ts.append(pts)
             xs.append(pl.project(raw[:d].T))
             drifts.append(pl.drift(raw[:d].T))
-            if np.all(np.isfinite(raw)):
-                peak = max(peak, float(np.max(np.linalg.norm(pl.control(pts, raw[:d].T), axis=-1))))
         if sol.status == -1:
             status, reason = "solver_failed", str(sol.message)
             t_end, z = float(sol.t[-1]), sol.y[:, -1]

@@ -19,7 +19,8 @@ Per accepted step, in this order (the semantics of scipy's stepping loop as the 
    projected → the reported states;
 3. a non-finite step-end state → ``breakdown`` at t_new (the effort norms stop at t_old; no end state);
 4. effort norms: ∫|u|² dt += h Σ_i b_i |u_i|², ∫|u| dt += h Σ_i b_i |u_i| (|u_i| at the step's stages, b_i its RK
-   weights); u_peak ← max(u_peak, |u(t_new, y_new)|);
+   weights); u_peak ← max(u_peak, |u(t_new, y_new)|) and, when a stage |u| exceeds both step ends and u_peak (an
+   interior maximum), the maximum of |u| on the step's dense output (golden-section search to 1e-12 s);
 5. step_drift_max ← max(step_drift_max, drift(y_new)); y ← project(y_new); f ← field(t_new, y) (the FSAL
    derivative refreshed at the projected state, counted in nfev; its |u| is stage 0 of the next step);
 6. max_steps > 0 accepted steps before the horizon → ``step_limited``.
@@ -43,7 +44,7 @@ stages, initial-step probe, FSAL refresh, DOP853's three extra dense-output stag
 the dense output, where scipy's stepping loop makes them on every step —, and the cap root finder),
 [STAT_STEPS] accepted steps, [STAT_REJECTED] rejected step attempts, [STAT_DRIFT_MAX] largest drift at a step end
 before projection, [STAT_REASON] a ``REASON_*`` code, and the run's effort norms over [0, t_end]: [STAT_U_PEAK]
-max |u| over t = 0, the accepted step ends and the event point, [STAT_U_L2SQ] ∫|u|² dt, [STAT_U_L1] ∫|u| dt; and
+max |u| over t = 0, the accepted step ends, the interior maxima of the steps and the event point, [STAT_U_L2SQ] ∫|u|² dt, [STAT_U_L1] ∫|u| dt; and
 [STAT_DRIFT_END] the drift of the end state before projection.
 """
 from __future__ import annotations
@@ -361,6 +362,49 @@ def _locate_cap(fam, p, a, b, u_max, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp,
     return xcur
 
 
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+_PEAK_XTOL = 1e-12  # s: golden-section search for an interior maximum of |u| on a step, to this width
+
+
+@nb.njit(cache=True)
+def _unorm_dense(fam, p, tau, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp, u):
+    """|u(τ, dense(τ))|."""
+    _dense_eval(kind, tau, t_old, h, y_old, F, n_f, ytmp)
+    cl.field(fam, tau, ytmp, p, dxtmp, u)
+    return _unorm(u)
+
+
+@nb.njit(cache=True)
+def _peak_in_step(fam, p, a, b, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp, u, stats):
+    """max |u| on the step's dense output over [a, b] by golden-section search (an interior maximum of a smooth |u|,
+    unimodal on the step), to _PEAK_XTOL; returns the largest value evaluated."""
+    x1 = b - _GOLDEN * (b - a)
+    x2 = a + _GOLDEN * (b - a)
+    f1 = _unorm_dense(fam, p, x1, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp, u)
+    f2 = _unorm_dense(fam, p, x2, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp, u)
+    stats[STAT_NFEV] += 2
+    best = max(f1, f2)
+    for _ in range(200):
+        if b - a <= _PEAK_XTOL * max(1.0, abs(b)):
+            break
+        if f1 >= f2:
+            b = x2
+            x2 = x1
+            f2 = f1
+            x1 = b - _GOLDEN * (b - a)
+            f1 = _unorm_dense(fam, p, x1, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp, u)
+            best = max(best, f1)
+        else:
+            a = x1
+            x1 = x2
+            f1 = f2
+            x2 = a + _GOLDEN * (b - a)
+            f2 = _unorm_dense(fam, p, x2, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp, u)
+            best = max(best, f2)
+        stats[STAT_NFEV] += 1
+    return best
+
+
 @nb.njit(cache=True)
 def _effort_step(B, g, n_stages, h, cap, stats):
     """Adds one step's effort quadratures h Σ_i b_i |u_i|² and h Σ_i b_i |u_i| (|u_i| = g[i] at the stages) to
@@ -580,6 +624,18 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         _effort_step(B, g, n_stages, h, np.inf, stats)
         if un > stats[STAT_U_PEAK]:
             stats[STAT_U_PEAK] = un
+        g_in = 0.0  # the largest stage |u| inside the step: above both ends, |u| has an interior maximum to locate
+        for j in range(1, n_stages):
+            if g[j] > g_in:
+                g_in = g[j]
+        if g_in > stats[STAT_U_PEAK] and g_in > un and g_in > g[0] and np.isfinite(g_in):
+            if n_f == 0:
+                n_f = _dense_prepare(fam, p, kind, t_old, h, y, y_new, K, A_ex, C_ex, P, D, n_stages, F, ytmp, u)
+                if kind == 0:
+                    stats[STAT_NFEV] += A_ex.shape[0]
+            pk = _peak_in_step(fam, p, t_old, t, kind, t_old, h, y, F, n_f, ytmp, dxtmp, u, stats)
+            if pk > stats[STAT_U_PEAK]:
+                stats[STAT_U_PEAK] = pk
         dr = cl.drift(fam, y_new, p)
         if dr > stats[STAT_DRIFT_MAX]:
             stats[STAT_DRIFT_MAX] = dr

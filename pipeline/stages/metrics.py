@@ -3,9 +3,9 @@
     python -m pipeline.stages.metrics                      # the runs listed in conf/pipeline.yaml
     python -m pipeline.stages.metrics --runs-dir results/multirun/<sweep> --out results/sweep_<name>   # summarise a sweep
 
-Every input is checked before anything is written (``results.load_run``: meta.json valid with its keys,
-trajectory.parquet readable with its columns and ≥ 1 row); a bad or missing file is named in one line, exit status 2,
-and the previous outputs stay as they were (dvc.yaml marks them ``persist: true`` so DVC does not delete them first).
+Every input is checked before anything is written (``results.load_run``: meta.json valid with its keys, its
+``effort`` norms present; trajectory.parquet readable with its columns and ≥ 1 row); a bad or missing file is named in
+one line, exit status 2, and the previous outputs stay as they were (dvc.yaml marks them ``persist: true`` so DVC does not delete them first).
 One writer at a time (lock in ``<results>/.agat-locks/``).
 """
 from __future__ import annotations
@@ -86,7 +86,8 @@ SO3_EFFORT_KEYS = ("status", "error_t20", "t_settle", "u_peak", "u_l2sq", "u_l1"
 def write_so3_effort(metrics: dict[str, dict], tables_dir: Path) -> bool:
     """The SO(3) comparison of the two laws (paper, Remark 1 and figures fig9/fig10: the control-effort claim as
     numbers) → ``tables_dir/so3_effort.{csv,md,tex}``: one row per SO(3) run (run id ``so3_<ic>-<law>``), columns
-    final error (error at T = 20 s), t_settle, u_peak, u_l2sq, u_l1. Returns False (writes nothing) without SO(3) runs."""
+    error at 20 s (the end of the paper's figure window), t_settle (the runs go on to 60 s), u_peak, u_l2sq, u_l1
+    (over the whole run). Returns False (writes nothing) without SO(3) runs."""
     runs = {r: rec for r, rec in metrics.items() if r.startswith("so3_") and "-" in r}
     if not runs:
         return False

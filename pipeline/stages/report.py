@@ -173,8 +173,8 @@ READINGS = ("agat_exact", "agat_printed")
 SO3_CASES = ("so3_ic1", "so3_ic2", "so3_ic1_alt0p2", "so3_ic2_alt0p2")
 EFFORT_KEYS = (("u_l2sq", "∫|u|² dt"), ("u_l1", "∫|u| dt"), ("u_peak", "peak |u|"), ("error_t20", "error at 20 s"))
 FOLD_DROP = 0.3
-"""A Lissajous breakdown is the fold of d1E when the gain at the last grid point is below FOLD_DROP × its value ten
-grid points earlier."""
+"""A Lissajous breakdown is the fold of d1E when the gain at the end of the run (its last trajectory row, t_end) is
+below FOLD_DROP × its value ten rows earlier."""
 LYAP_TOL = 1e-9
 
 
@@ -223,8 +223,8 @@ def lissajous_mechanism(rec: dict, o: dict | None) -> str:
         return "gain not available (run folder missing): mechanism not checked"
     g0, g1 = abs(o["gain_prev"]), abs(o["gain_end"])
     if g1 < FOLD_DROP * g0:
-        return (f"the law's gain |t_Eᵀ d1E t_γ| fell from {fmt(g0)} at t = {fmt(o['t_prev'])} s to {fmt(g1)} at the last "
-                f"grid point (t = {fmt(o['t_last'])} s): the fold of d1E on L, where |u| ∝ 1/gain (ERRATA A2)")
+        return (f"the law's gain |t_Eᵀ d1E t_γ| fell from {fmt(g0)} at t = {fmt(o['t_prev'])} s to {fmt(g1)} at the end "
+                f"of the run (t = {fmt(o['t_last'])} s): the fold of d1E on L, where |u| ∝ 1/gain (ERRATA A2)")
     return f"the gain was {fmt(g1)} at the end (not falling): not the fold of d1E"
 
 
@@ -393,9 +393,10 @@ def claim_effort(metrics: dict) -> str:
     head = ("the proposed law is cheaper and more accurate in every case" if all_a
             else "the existing law is cheaper and more accurate in every case" if all_b else "no law wins on every norm")
     figs = ", ".join(_fig(f"{FIGURES}/{c}_effort.png", f"{c}_effort") for c in cases)
+    horizon = max(metrics[f"{c}-{law}"]["t_end"] for c in cases for law in ("agat_lie", "bullo_murray"))
     return (f"**Control effort against Bullo–Murray (eq. 132) — {head}.** Proposed law `agat_lie` against `bullo_murray`, "
             f"{len(cases)} cases ({', '.join(cases)}: two initial states × the two inertia readings of ERRATA SO3-9), "
-            f"same gains, 20 s: " + "; ".join(sentences) + f". The paper's figures fig9/fig10 are missing; figures: {figs}.")
+            f"same gains, norms over [0, {fmt(horizon)} s]: " + "; ".join(sentences) + f". The paper's figures fig9/fig10 are missing; figures: {figs}.")
 
 
 def claim_remark4(metrics: dict, summaries: dict) -> str:
@@ -442,8 +443,9 @@ def claims_section(metrics: dict, summaries: dict, obs: dict | None = None) -> l
 
 
 def run_observations(run_id: str, meta: dict, traj) -> dict:
-    """A few numbers of one run folder for the claims: u_max, the error at the last grid point and, where the family
-    records it, the law's gain at the start, ten grid points before the end and at the end."""
+    """A few numbers of one run folder for the claims: u_max, the error at the end (the last trajectory row: t_end,
+    also when it is not a grid point) and, where the family records it, the law's gain at the start, ten rows before
+    the end and at the end."""
     o = {"u_max": (meta.get("config") or {}).get("controller", {}).get("u_max")}
     if traj is None or len(traj) == 0:
         return o
