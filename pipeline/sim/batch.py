@@ -61,9 +61,10 @@ def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Calla
     (N, n_p) with ``fam`` given. ``settings``: a BatchSettings.
     Rules (module docstring): summaries at the accepted step times (t = 0 included) on the projected state; breakdown
     when |u| ≥ u_max or u non-finite at a step end (t_breakdown = the crossing located on the dense output; the error
-    summaries are not updated past it, peak_u is u_max: the single run's u_peak), or the state turns non-finite, or the step
+    summaries are not updated past it), or the state turns non-finite, or the step
     size collapses; converged iff T is reached and the error is < tol from t_settle on at every step time up to T.
-    ``progress(n)`` is called with the number of states finished after each chunk.
+    peak_u is the single run's u_peak (max |u| over the step ends, the steps' interior maxima and the event: u_max
+    at a cap breakdown). ``progress(n)`` is called with the number of states finished after each chunk.
     """
     if isinstance(loop_or_P, CompiledLoop):
         fam, P = loop_or_P.fam, np.asarray(loop_or_P.p, dtype=np.float64)

@@ -669,6 +669,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
                 summ[S_OUTCOME] = CONVERGED
             else:
                 summ[S_OUTCOME] = NOT_CONVERGED
+        summ[S_PEAK_U] = stats[STAT_U_PEAK]  # the single run's u_peak (interior maxima of the steps, u_max at the cap)
         summ[S_NFEV] = stats[STAT_NFEV]
         summ[S_REJECTED] = stats[STAT_REJECTED]
         summ[S_DRIFT_MAX] = stats[STAT_DRIFT_MAX]

@@ -346,7 +346,12 @@ def test_metrics_of_a_nan_trajectory_do_not_raise(store, tmp_path, capsys):
     traj.to_parquet(runs / "nan" / "trajectory.parquet", index=False)
     assert metrics.main(["--runs-dir", str(runs), "--out", str(tmp_path / "m")]) == 0
     out = capsys.readouterr().out
-    assert "nan: ok" in out and "u_peak = –" in out
+    assert "nan: ok" in out
+    rec = json.loads((tmp_path / "m" / "metrics.json").read_text())["nan"]
+    assert rec["error_t1"] is None and rec["drift_max"] is None
+    # the effort norms are the solver's (meta.json), not sums over the trajectory's u_norm column
+    effort = json.loads((runs / "nan" / "meta.json").read_text())["effort"]
+    assert (rec["u_peak"], rec["u_l2sq"], rec["u_l1"]) == (effort["u_peak"], effort["u_l2sq"], effort["u_l1"])
 
 
 # ------------------------------------------------------------- class 6: corrupt inputs of the later stages --
