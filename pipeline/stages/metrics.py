@@ -3,9 +3,9 @@
     python -m pipeline.stages.metrics                      # the runs listed in conf/pipeline.yaml
     python -m pipeline.stages.metrics --runs-dir results/multirun/<sweep> --out results/sweep_<name>   # summarise a sweep
 
-Every input is checked before anything is written (``results.load_run``: meta.json valid with its keys,
-trajectory.parquet readable with its columns and ≥ 1 row); a bad or missing file is named in one line, exit status 2,
-and the previous outputs stay as they were (dvc.yaml marks them ``persist: true`` so DVC does not delete them first).
+Every input is checked before anything is written (``results.load_run``: meta.json valid with its keys, its
+``effort`` norms present; trajectory.parquet readable with its columns and ≥ 1 row); a bad or missing file is named in
+one line, exit status 2, and the previous outputs stay as they were (dvc.yaml marks them ``persist: true`` so DVC does not delete them first).
 One writer at a time (lock in ``<results>/.agat-locks/``).
 """
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.run_metrics import METRIC_KEYS, reproducible, run_metrics
+from ..analysis.run_metrics import EFFORT_KEYS, METRIC_KEYS, reproducible, run_metrics
 from ..plots.tables import fmt, to_csv, to_latex, to_markdown
 from . import io
 from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
@@ -44,10 +44,15 @@ def compute(run_dirs: dict[str, Path], with_plots: bool) -> tuple[dict[str, dict
     out, plots = {}, {}
     for run_id, d in run_dirs.items():
         meta, traj = load_run(d)
+        effort = meta.get("effort")
+        if not isinstance(effort, dict) or not all(
+                k in effort and (effort[k] is None or isinstance(effort[k], (int, float))) for k in EFFORT_KEYS):
+            raise BadInput(f"{d / 'meta.json'}: key 'effort' missing or without numbers {', '.join(EFFORT_KEYS)} "
+                           f"(a run from before the solver's effort norms: simulate it again)")
         cols = {c: traj[c].to_numpy() for c in traj.columns}
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # e.g. "All-NaN slice" of a trajectory that is all NaN
-            out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"])
+            out[run_id] = run_metrics(cols, meta["status"], meta["t_end"], meta["config_hash"], effort)
         if with_plots:
             t = cols["t"]
             stride = max(1, int(round(PLOT_STEP / (t[1] - t[0])))) if t.size > 1 else 1
@@ -86,7 +91,8 @@ SO3_EFFORT_KEYS = ("status", "error_t20", "t_settle", "u_peak", "u_l2sq", "u_l1"
 def write_so3_effort(metrics: dict[str, dict], tables_dir: Path) -> bool:
     """The SO(3) comparison of the two laws (paper, Remark 1 and figures fig9/fig10: the control-effort claim as
     numbers) → ``tables_dir/so3_effort.{csv,md,tex}``: one row per SO(3) run (run id ``so3_<ic>-<law>``), columns
-    final error (error at T = 20 s), t_settle, u_peak, u_l2sq, u_l1. Returns False (writes nothing) without SO(3) runs."""
+    error at 20 s (the end of the paper's figure window), t_settle (the runs go on to 60 s), u_peak, u_l2sq, u_l1
+    (over the whole run). Returns False (writes nothing) without SO(3) runs."""
     runs = {r: rec for r, rec in metrics.items() if r.startswith("so3_") and "-" in r}
     if not runs:
         return False

@@ -4,6 +4,7 @@ report alike. Table-driven, one table per class of the issue; in-process through
 ``python -m pipeline.stages.<stage>`` uses (``simulate.cli``, ``sweep.cli``, ``<stage>.main``)."""
 from __future__ import annotations
 
+import json
 import shutil
 import sys
 from pathlib import Path
@@ -345,7 +346,12 @@ def test_metrics_of_a_nan_trajectory_do_not_raise(store, tmp_path, capsys):
     traj.to_parquet(runs / "nan" / "trajectory.parquet", index=False)
     assert metrics.main(["--runs-dir", str(runs), "--out", str(tmp_path / "m")]) == 0
     out = capsys.readouterr().out
-    assert "nan: ok" in out and "u_peak = –" in out
+    assert "nan: ok" in out
+    rec = json.loads((tmp_path / "m" / "metrics.json").read_text())["nan"]
+    assert rec["error_t1"] is None and rec["drift_max"] is None
+    # the effort norms are the solver's (meta.json), not sums over the trajectory's u_norm column
+    effort = json.loads((runs / "nan" / "meta.json").read_text())["effort"]
+    assert (rec["u_peak"], rec["u_l2sq"], rec["u_l1"]) == (effort["u_peak"], effort["u_l2sq"], effort["u_l1"])
 
 
 # ------------------------------------------------------------- class 6: corrupt inputs of the later stages --
@@ -399,6 +405,14 @@ def _text(text):
     return lambda p: p.write_text(text)
 
 
+def _meta_without(key):
+    def f(p: Path):
+        meta = json.loads(p.read_text())
+        del meta[key]
+        p.write_text(json.dumps(meta))
+    return f
+
+
 TRAJ, META, METRICS = f"runs/{VICTIM}/trajectory.parquet", f"runs/{VICTIM}/meta.json", "metrics.json"
 SUMMARY, OUTCOMES = "sweeps/tiny/summary.json", "sweeps/tiny/outcomes.parquet"
 CLASS6 = [
@@ -410,6 +424,7 @@ CLASS6 = [
     ("metrics", META, _text(""), "not valid JSON"),
     ("metrics", META, _text("[]"), "expected a JSON object"),
     ("metrics", META, _text('{"status": "ok"}'), "key 't_end' missing"),
+    ("metrics", META, _meta_without("effort"), "key 'effort' missing"),
     ("figures", TRAJ, _truncate, "not a readable parquet file"),
     ("figures", TRAJ, _drop("gamma_x"), "cannot draw its figures"),
     ("figures", META, _text("{"), "not valid JSON"),
