@@ -1,5 +1,6 @@
-"""Summaries of a basin study (pure functions): outcome fractions with Wilson intervals, |u| quantiles, and the
-outcome class of one single-run trajectory by the batch rule."""
+"""Summaries of a basin study (pure functions): outcome fractions with Wilson intervals, |u| quantiles, the
+breakdown mechanism of a row (from the law gain the batch records), and the outcome class of one single-run
+trajectory by the batch rule."""
 from __future__ import annotations
 
 import math
@@ -45,6 +46,32 @@ def summarise(outcome: np.ndarray, peak_u: np.ndarray, t_breakdown: np.ndarray, 
             "step_limited": int(np.sum(step_limited))}
 
 
+FOLD_GAIN = 1e-2
+"""A breakdown is a fold of d1E when the law gain |t_Eᵀ d1E t_γ| at breakdown is below this (the cap u_max = 1e4
+is then reached with |t_Eᵀ b| ≤ 1e2)."""
+BETA_TOL = 5e-2
+"""A breakdown (not a fold) is at the set where E is not differentiable when β = sin θ at breakdown is below this."""
+MECHANISMS = ("fold", "nondifferentiable", "cap")
+
+
+def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, beta_end: np.ndarray,
+                        fold_gain: float = FOLD_GAIN, beta_tol: float = BETA_TOL) -> np.ndarray:
+    """Per row, why a breakdown broke down, from the batch's monitors at breakdown: the law gain g = |t_Eᵀ d1E t_γ|
+    (``gain_end``) and β = sin θ (``beta_end``). |u| = |t_Eᵀ b|/g reached the cap because
+    ``fold``: g < fold_gain — d1E restricted to L folds, the law's 1×1 system loses its coefficient;
+    ``nondifferentiable``: else, β < beta_tol or g not finite — γ nearly ∥ γ_r, where E of eq. ``confige`` is not
+    differentiable and b (E's second derivatives, ∝ 1/β³) blows up;
+    ``cap``: else — |t_Eᵀ b| large away from both.
+    Rows that did not break down get ``""``. outcome: names ``(N,)``; gain_end, beta_end ``(N,)`` → ``(N,)`` str."""
+    outcome = np.asarray(outcome).astype(str)
+    g = np.asarray(gain_end, dtype=float)
+    b = np.asarray(beta_end, dtype=float)
+    with np.errstate(invalid="ignore"):
+        mech = np.where(g < fold_gain, "fold",
+                        np.where(~np.isfinite(g) | ~(b >= beta_tol), "nondifferentiable", "cap"))
+    return np.where(outcome == "breakdown", mech, "").astype(object)
+
+
 def classify_trajectory(t: np.ndarray, error: np.ndarray, status: str, tol: float = 1e-3) -> str:
     """The outcome class of one sampled trajectory by the same rule as ``simulate_batch`` (for the single-run path):
     converged iff the run reached T and the error settles below ``tol`` (``analysis.settling_time`` exists)."""
@@ -62,7 +89,10 @@ def _rows(table: pd.DataFrame, **match) -> pd.DataFrame:
 
 def _summary_of(rows: pd.DataFrame) -> dict:
     codes = rows["outcome"].map({name: i for i, name in enumerate(OUTCOMES)}).to_numpy()
-    return summarise(codes, rows["peak_u"].to_numpy(), rows["t_breakdown"].to_numpy(), rows["step_limited"].to_numpy())
+    out = summarise(codes, rows["peak_u"].to_numpy(), rows["t_breakdown"].to_numpy(), rows["step_limited"].to_numpy())
+    if "mechanism" in rows:
+        out["breakdown_mechanisms"] = {m: int(np.sum(rows["mechanism"] == m)) for m in MECHANISMS}
+    return out
 
 
 def study_summary(table: pd.DataFrame) -> tuple[dict, list[dict]]:

@@ -8,6 +8,12 @@ Every family provides four per-state kernels (``@numba.njit(cache=True)``, float
     error(t, x, p)          -> float  # tracking error at time t (S²: great-circle angle; L: shorter arc length; SO(3): angle
                                       #                 of R_rᵀR)
 
+and optional monitors, recorded per state by the basin batches:
+
+    monitors(t, x, p)       -> (float, float)  # (gain, β): the coefficient of the law's linear system and the distance
+                                      # from the set where the error map is not differentiable, where a family defines
+                                      # them (L: |t_Eᵀ d1E t_γ| and sin θ, ``lissajous_loop.monitors``); NaN otherwise
+
 ``p`` is the family's 1-D parameter vector (its layout is documented in the family module). A law that is singular
 writes non-finite u (inf/nan); the integrator turns that into status ``breakdown``.
 
@@ -32,6 +38,9 @@ FAM_TEST_BLOWUP = 2
 FAM_S2 = 10
 FAM_LISSAJOUS = 20
 FAM_SO3 = 30
+
+GAIN_FAMILIES = (FAM_LISSAJOUS,)
+"""The families whose ``monitors`` kernel is defined (the basin batches record it only for these)."""
 
 FAMILIES = {"test_osc": FAM_TEST_OSC, "test_s2_free": FAM_TEST_S2_FREE, "test_blowup": FAM_TEST_BLOWUP,
             "s2": FAM_S2, "lissajous": FAM_LISSAJOUS, "so3": FAM_SO3}
@@ -104,6 +113,13 @@ def error(fam, t, x, p):
     elif fam == FAM_TEST_BLOWUP:
         return ts.blowup_error(t, x, p)
     return np.nan
+
+
+@nb.njit(cache=True)
+def monitors(fam, t, x, p):
+    if fam == FAM_LISSAJOUS:
+        return lissajous_loop.monitors(t, x, p)
+    return np.nan, np.nan
 
 
 # --- rows: the batch API of the four kernels (one compiled loop over the rows of (K, d) arrays) ----------------------

@@ -16,7 +16,9 @@ Closed loop: γ̈ = a_N(γ, γ̇) + u (``geod1``/``geod2`` with a control), u fr
 code writes nan. ``project`` is Gauss-Newton onto L (tolerance 1e-14, at most 50 steps, as
 ``EmbeddedManifold.project_state``) followed by the tangential part of γ̇ there; ``drift`` is
 max(max_a |h_a(γ)|, max_a |(Dh(γ) γ̇)_a|); ``error(t, x, p)`` is the shorter arc length along L between γ and γ_r(t)
-(grid search + Newton for the parameters, Gauss-Legendre arc length: ``lissajous.arc_distance``).
+(grid search + Newton for the parameters, Gauss-Legendre arc length: ``lissajous.arc_distance``); ``gain(t, x, p)`` is
+the coefficient |t_Eᵀ d1E t_γ| of the law's 1×1 system (``law_gain_k``) and ``monitors(t, x, p)`` that gain with
+β = sin θ, which the basin batches record per state.
 """
 from __future__ import annotations
 
@@ -24,8 +26,9 @@ import numpy as np
 
 from ..geometry import embedded, lissajous as liss
 from ..geometry.embedded import MAN_LISSAJOUS
-from ..geometry.linalg import kernel, nanmax2
+from ..geometry.linalg import dot3, kernel, matvec, nanmax2
 from . import agat_embedded as agat
+from . import error_maps as em_k
 from .error_maps import EM_LISSAJOUS
 
 DIM = 6
@@ -123,3 +126,39 @@ def error(t, x, p):
     r = np.empty((3, 3))
     reference_k(int(p[3]), t, r[0], r[1], r[2])
     return liss.arc_distance_k(x[0:3], r[0])
+
+
+@kernel
+def law_gain_k(q, qr):
+    """|t_Eᵀ d1E(γ, γ_r) t_γ|, t_γ and t_E the unit tangents of L at γ and at E = E(γ, γ_r) (eq. ``confige``): the
+    coefficient of the law's system on L. T_γL is one-dimensional, so M = P_E d1E P_γ = (t_Eᵀ d1E t_γ) t_E t_γᵀ and
+    the law solves (t_Eᵀ d1E t_γ) u_t = t_Eᵀ b; where the gain vanishes — a fold of d1E restricted to L, where moving
+    γ along L does not move E — the required |u| = |t_Eᵀ b|/gain grows without bound. As E = ψ1(π − θ) with θ the angle
+    between γ and γ_r, the gain is |ψ1'(π − θ)| |dθ/ds| (s arc length at γ). Non-finite where E is not
+    differentiable (γ ∥ γ_r)."""
+    buf = np.empty(21)
+    E, tq, tE, w = buf[0:3], buf[3:6], buf[6:9], buf[9:12]
+    A = buf[12:21].reshape((3, 3))
+    em_k.E_k(EM_LISSAJOUS, q, qr, E)
+    em_k.d1E_k(EM_LISSAJOUS, q, qr, A)
+    liss.unit_tangent_k(q, tq)
+    liss.unit_tangent_k(E, tE)
+    matvec(A, tq, w)
+    return abs(dot3(tE, w))
+
+
+@kernel
+def monitors(t, x, p):
+    """(gain, β) at the state x and the reference γ_r(t): ``law_gain_k`` and β = |γ × γ_r|/(|γ||γ_r|) = sin θ, the
+    distance from the set γ ∥ γ_r where E (eq. ``confige``) is not differentiable (its tensors carry 1/β, 1/β³)."""
+    r = np.empty((3, 3))
+    reference_k(int(p[3]), t, r[0], r[1], r[2])
+    _, _, _, beta = em_k.liss_scalars_k(x[0:3], r[0])
+    return law_gain_k(x[0:3], r[0]), beta
+
+
+@kernel
+def law_gain_rows(Q, QR, out):
+    """``law_gain_k`` at every row: Q, QR (K, 3) → out (K,)."""
+    for k in range(Q.shape[0]):
+        out[k] = law_gain_k(Q[k], QR[k])

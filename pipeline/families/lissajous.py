@@ -152,29 +152,37 @@ def vector_field(spec: RunSpec):
 
 def basin_initial_states(spec: RunSpec, seed: int, n: int, velocity_std: float) -> tuple[np.ndarray, dict]:
     """x0 ``(n, 6)`` for a basin study: γ(0) uniform in arc length on L, γ̇(0) = s t_γ with s ~ N(0, velocity_std²);
-    descriptive columns: initial arc distance to the reference γ_r(0) and initial relative speed |γ̇ − γ̇_r(0)|."""
+    descriptive columns: initial arc distance to the reference γ_r(0), initial relative speed |γ̇ − γ̇_r(0)|, the
+    start's arc-length coordinate S(τ) on L (``initial_arc``, γ(0) = ψ1(τ)) and its signed tangent speed along ψ1'
+    (``initial_speed``, γ̇(0) = s ψ1'(τ)/|ψ1'(τ)|), the law gain there (``initial_gain``, ``law_gain``) and γ_r(0)
+    (``gamma_ref0_*``, for the fold points of d1E at t = 0)."""
     q, v = lissajous_initial_states(seed, n, velocity_std)
     qr, vr, _ = reference(spec.experiment.reference, 0.0)
     qr_n, vr_n = np.broadcast_to(qr, q.shape), np.broadcast_to(vr, q.shape)
+    tau = liss.parameter(q)
     cols = {"sample": np.arange(n), **vector_columns("q0", q), **vector_columns("v0", v),
-            "initial_angle": tracking_error(q, qr_n), "initial_rel_speed": np.linalg.norm(v - vr_n, axis=1)}
+            "initial_angle": tracking_error(q, qr_n), "initial_rel_speed": np.linalg.norm(v - vr_n, axis=1),
+            "initial_arc": liss.arc_length(tau),
+            "initial_speed": dot(v, liss.dpsi1(tau)) / liss.speed(tau),
+            "initial_gain": law_gain(q, qr_n), **vector_columns("gamma_ref0", qr_n)}
     return np.concatenate([q, v], axis=1), cols
 
 
 # ------------------------------------------------------------------------------------------- observables --
 def unit_tangent(q: np.ndarray) -> np.ndarray:
-    """t_q = ∇h1 × ∇h2 / |∇h1 × ∇h2|, a unit basis of T_qL, shape ``(..., 3)``."""
-    J = liss.Dh(q)
-    c = np.cross(J[..., 0, :], J[..., 1, :])
-    return c / np.linalg.norm(c, axis=-1, keepdims=True)
+    """t_q = ∇h1 × ∇h2 / |∇h1 × ∇h2|, a unit basis of T_qL, shape ``(..., 3)`` (``lissajous.unit_tangent_k``)."""
+    return liss.unit_tangent(q)
 
 
 def law_gain(q: np.ndarray, qr: np.ndarray) -> np.ndarray:
-    """|t_Eᵀ d1E(γ, γ_r) t_γ| = |P_E d1E t_γ|: the coefficient of the law's 1×1 system (0: singular). Shape ``(...)``."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        E = ERROR_MAP.E(q, qr)
-        d1E_t = (ERROR_MAP.d1E(q, qr) @ unit_tangent(q)[..., None])[..., 0]
-        return np.abs(dot(unit_tangent(E), d1E_t))
+    """|t_Eᵀ d1E(γ, γ_r) t_γ| = |P_E d1E t_γ|: the coefficient of the law's 1×1 system (0: a fold of d1E, singular),
+    the kernel ``lissajous_loop.law_gain_k`` that the basin batches record. q, qr ``(..., 3)`` → ``(...)``."""
+    q, qr = np.broadcast_arrays(np.asarray(q, dtype=float), np.asarray(qr, dtype=float))
+    Q, QR = np.ascontiguousarray(q.reshape(-1, 3)), np.ascontiguousarray(qr.reshape(-1, 3))
+    out = np.empty(Q.shape[0])
+    with np.errstate(all="ignore"):
+        lissajous_loop.law_gain_rows(Q, QR, out)
+    return out.reshape(q.shape[:-1])
 
 
 def tracking_error(q: np.ndarray, qr: np.ndarray) -> np.ndarray:

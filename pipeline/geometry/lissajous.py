@@ -27,7 +27,7 @@ from .embedded import MAN_LISSAJOUS, EmbeddedManifold, level_set_functions
 from .embedded import lissajous_D2h_k as D2h_k  # noqa: F401  (the kernels of h, Dh, D²h below)
 from .embedded import lissajous_Dh_k as Dh_k  # noqa: F401
 from .embedded import lissajous_h_k as h_k  # noqa: F401
-from .linalg import dummy, gufunc, kernel
+from .linalg import cross3, dummy, gufunc, kernel, norm3
 
 TWO_PI = 2.0 * np.pi
 
@@ -56,6 +56,27 @@ def D2h(q: np.ndarray) -> np.ndarray:
 
 LISSAJOUS = EmbeddedManifold(name="L", dim_ambient=3, codim=2, h=h, Dh=Dh, D2h=D2h, kernel_code=MAN_LISSAJOUS)
 """L = h⁻¹(0) as an embedded manifold (tangent projector, constraint acceleration ``geod1``/``geod2``, projection)."""
+
+
+@kernel
+def unit_tangent_k(q, out):
+    """out = t_q = ∇h1 × ∇h2 / |∇h1 × ∇h2|, a unit basis of T_qL (the kernel of Dh(q)); nan where ∇h1 ∥ ∇h2."""
+    J = np.empty((2, 3))
+    Dh_k(q, J)
+    cross3(J[0], J[1], out)
+    n = norm3(out)
+    for i in range(3):
+        out[i] = out[i] / n
+
+
+@gufunc("void(float64[:], float64[:])", "(n)->(n)")
+def _unit_tangent(q, out):
+    unit_tangent_k(q, out)
+
+
+def unit_tangent(q: np.ndarray) -> np.ndarray:
+    """t_q = ∇h1 × ∇h2 / |∇h1 × ∇h2| (``unit_tangent_k``), shape ``(..., 3)``."""
+    return _unit_tangent(q)
 
 
 # ------------------------------------------------------------------------------------------ parametrisations --

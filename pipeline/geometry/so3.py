@@ -242,6 +242,22 @@ def log_k(R):
 
 
 @jit
+def dlog_k(w, z):
+    """φ̇ = J_r(w)⁻¹ z: the derivative of the principal logarithm at E = exp(ŵ) applied to the tangent vector Ė whose
+    body (left-trivialised) velocity is z = vee(E⁻¹Ė). J_r⁻¹(w) = I + ½ ŵ + (1/θ² − (1 + cos θ)/(2θ sin θ)) ŵ², θ = |w|
+    (from E⁻¹Ė = (J_r(w) ẇ)^, J_r the right Jacobian of exp); the coefficient's series 1/12 + θ²/720 for
+    θ < SMALL_ANGLE. Singular at θ = π (the chart's boundary)."""
+    th2 = dot3(w, w)
+    th = math.sqrt(th2)
+    if th < SMALL_ANGLE:
+        c = 1.0 / 12.0 + th2 / 720.0
+    else:
+        c = 1.0 / th2 - (1.0 + math.cos(th)) / (2.0 * th * math.sin(th))
+    wz = cross3(w, z)
+    return add3(add3(z, scale3(0.5, wz)), scale3(c, cross3(w, wz)))
+
+
+@jit
 def connection_k(I, Iinv, eta, nu):
     """∇^𝔤_η ν = ½ [η, ν] − ½ 𝕀^♯ (ad*_η 𝕀ν + ad*_ν 𝕀η) (``eq:60``), with ad*_ω μ = μ × ω."""
     s = add3(cross3(matvec3(I, nu), eta), cross3(matvec3(I, eta), nu))
@@ -407,6 +423,12 @@ def _log_rows(R, out):
 
 
 @rows_jit(M_, M_, M_)
+def _dlog_rows(w, z, out):
+    for n in range(w.shape[0]):
+        store3(out[n], 0, dlog_k(load3(w[n], 0), load3(z[n], 0)))
+
+
+@rows_jit(M_, M_, M_)
 def _cross_rows(a, b, out):
     for n in range(a.shape[0]):
         store3(out[n], 0, cross3(load3(a[n], 0), load3(b[n], 0)))
@@ -476,6 +498,12 @@ def log(R: np.ndarray) -> np.ndarray:
     both ±πk are logarithms; the sign convention then is that of the chosen column.
     """
     return on_rows(_log_rows, V3, (R, M3))
+
+
+def dlog(w: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """J_r(w)⁻¹ z (``dlog_k``): with w = log E, the rate of the rotation vector of a curve E(t) whose body velocity is
+    z = vee(E⁻¹Ė). ``(..., 3)``, ``(..., 3)`` → ``(..., 3)``."""
+    return on_rows(_dlog_rows, V3, (w, V3), (z, V3))
 
 
 def Ad(R: np.ndarray) -> np.ndarray:

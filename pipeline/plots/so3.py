@@ -1,6 +1,8 @@
 """Figures of the SO(3) runs (paper figures ``fig7``–``fig10``): entries of R(t), ‖u(t)‖ of both laws, error and ‖u‖."""
 from __future__ import annotations
 
+import numpy as np
+
 from . import style
 
 LAW_LABELS = {"agat_lie": "proposed (thm2eqn)", "bullo_murray": "Bullo–Murray (132)"}
@@ -25,23 +27,32 @@ def entries_figure(series: dict, entries=((1, 1), (1, 2))):
                 ax.plot(traj["t"], traj[f"R_{i}{j}"], color=c, label=label, linestyle="-" if c == colors[0] else "--")
                 style.mark_end(ax, meta["t_end"], meta["status"])
             ax.set_ylabel(f"$R_{{{i}{j}}}$")
-        axes[0].legend(loc="best", frameon=False, ncol=1)
+        style.legend_above(axes[0], ncol=min(len(series) + 1, 3))
         axes[-1].set_xlabel(r"$t$ [s]")
         fig.align_ylabels(axes)
     return fig
 
 
+DECADES_LOG = 2.0
+"""An effort panel whose positive values span more than this many decades is drawn on a log axis."""
+
+
 def effort_figure(series: dict):
-    """Paper figures ``fig9``/``fig10``: ‖u(t)‖₂ of both laws (linear scale). ``series``: {label: (meta, traj)}."""
+    """Paper figures ``fig9``/``fig10``: ‖u(t)‖₂ of both laws (the paper's linear scale, log where the values span
+    more than DECADES_LOG decades). ``series``: {label: (meta, traj)}."""
     fig, axes = style.figure(1, height_in=2.0)
     colors = [style.SYS_COLOR, style.ALT_COLOR, "tab:purple"]
     with style.plt.rc_context(style.STYLE):
         for (label, (meta, traj)), c in zip(series.items(), colors):
             axes[0].plot(traj["t"], traj["u_norm"], color=c, label=label)
             style.mark_end(axes[0], meta["t_end"], meta["status"])
+        un = np.concatenate([np.asarray(tr["u_norm"], dtype=float) for _, tr in series.values()])
+        un = un[np.isfinite(un) & (un > 0)]
+        if un.size and np.log10(un.max() / un.min()) > DECADES_LOG:
+            axes[0].set_yscale("log")
         axes[0].set_ylabel(r"$\|u\|_2$")
         axes[0].set_xlabel(r"$t$ [s]")
-        axes[0].legend(loc="upper right", frameon=False)
+        style.legend_above(axes[0], ncol=min(len(series), 3))
     return fig
 
 

@@ -25,18 +25,35 @@ PDF_METADATA = {"CreationDate": None, "ModDate": None, "Producer": None, "Creato
 
 
 def figure(nrows: int = 1, height_in: float = 2.2, sharex: bool = True, **kw):
+    """A column-wide figure with nrows stacked axes, laid out by matplotlib's constrained layout (labels, ticks and
+    legends outside the axes all fit inside the figure)."""
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(nrows, 1, figsize=(COLUMN_WIDTH_IN, height_in), sharex=sharex,
-                                 squeeze=False, **kw)
+                                 squeeze=False, layout="constrained", **kw)
     return fig, axes[:, 0]
 
 
+def legend_above(ax, ncol: int = 2, **kw):
+    """The axes' legend in a row above it (outside the data area, so it never covers data)."""
+    return ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.02, 1.0, 0.1), mode="expand", ncol=ncol,
+                     borderaxespad=0.0, frameon=False, **kw)
+
+
+def legend_below(fig, handles, labels, ncol: int = 3, **kw):
+    """One legend for the whole figure, centred below its axes (constrained layout makes room for it)."""
+    return fig.legend(handles, labels, loc="outside lower center", ncol=ncol, frameon=False, **kw)
+
+
 def mark_end(ax, t_end: float, status: str) -> None:
-    """A dashed vertical line where a run stopped early, labelled with its status."""
+    """A dashed vertical line where a run stopped early, labelled with its status; the label sits on the side of the
+    line with room for it, so that it stays inside the axes (left of the line in the right half of the axes)."""
     if status != "ok":
         ax.axvline(t_end, color="k", linestyle="--", linewidth=0.7)
-        ax.annotate(status, (t_end, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -8),
-                    textcoords="offset points", fontsize=6)
+        x0, x1 = ax.get_xlim()
+        right_half = (t_end - x0) > 0.5 * (x1 - x0) if x1 > x0 else True
+        ax.annotate(status, (t_end, 1.0), xycoords=("data", "axes fraction"), xytext=(-2 if right_half else 2, -8),
+                    textcoords="offset points", fontsize=6, ha="right" if right_half else "left",
+                    annotation_clip=False)
 
 
 def coordinates_figure(t, ref, sys, status: str, t_end: float, labels=("x", "y", "z"), sys_label="system"):
@@ -49,7 +66,7 @@ def coordinates_figure(t, ref, sys, status: str, t_end: float, labels=("x", "y",
             ax.plot(t, sys[:, i], color=SYS_COLOR, label=sys_label)
             ax.set_ylabel(f"${lab}$")
             mark_end(ax, t_end, status)
-        axes[0].legend(loc="upper right", ncol=2, frameon=False)
+        legend_above(axes[0], ncol=2)
         axes[-1].set_xlabel(r"$t$ [s]")
         fig.align_ylabels(axes)
     return fig
@@ -69,7 +86,7 @@ def error_effort_figure(series: dict, error_label: str = "tracking error [rad]")
         axes[0].set_ylabel(error_label)
         axes[1].set_ylabel(r"$\|u\|$")
         axes[1].set_xlabel(r"$t$ [s]")
-        axes[0].legend(loc="best", frameon=False)
+        legend_above(axes[0], ncol=min(len(series), 3))
         fig.align_ylabels(axes)
     return fig
 
@@ -77,9 +94,9 @@ def error_effort_figure(series: dict, error_label: str = "tracking error [rad]")
 def axes_3d(title: str = ""):
     """A square 3-D axes with x, y, z labels (for paths on an embedded manifold)."""
     with plt.rc_context(STYLE):
-        fig = plt.figure(figsize=(COLUMN_WIDTH_IN, COLUMN_WIDTH_IN))
+        fig = plt.figure(figsize=(COLUMN_WIDTH_IN, COLUMN_WIDTH_IN), layout="constrained")
         ax = fig.add_subplot(projection="3d")
-        ax.set_box_aspect((1, 1, 1))
+        ax.set_box_aspect((1, 1, 1), zoom=0.85)  # room for the z label inside the column-wide square
         ax.set_xlabel("$x$")
         ax.set_ylabel("$y$")
         ax.set_zlabel("$z$")

@@ -18,12 +18,13 @@ from typing import Callable, Optional
 import numba as nb
 import numpy as np
 
+from ..control import closed_loop as cl
 from .integrate import CompiledLoop
 from .rk import BREAKDOWN_OUTCOME as BREAKDOWN  # noqa: F401 - the outcome codes, re-exported with OUTCOMES
 from .rk import CONVERGED, NOT_CONVERGED  # noqa: F401
-from .rk import (_CONTROL, N_SUMMARY, OUTCOMES, S_DRIFT_MAX, S_FINAL_ERROR, S_MIN_ERROR, S_NFEV, S_OUTCOME, S_PEAK_U,
-                 S_REJECTED, S_STATUS, S_STEP_LIMITED, S_STEPS, S_T_BREAKDOWN, S_T_END, S_T_FIRST_BELOW, S_T_SETTLE,
-                 _batch_kernel, _method, _validated)
+from .rk import (_CONTROL, N_SUMMARY, OUTCOMES, S_BETA_END, S_DRIFT_MAX, S_FINAL_ERROR, S_GAIN_END, S_GAIN_MIN,
+                 S_MIN_ERROR, S_NFEV, S_OUTCOME, S_PEAK_U, S_REJECTED, S_STATUS, S_STEP_LIMITED, S_STEPS,
+                 S_T_BREAKDOWN, S_T_END, S_T_FIRST_BELOW, S_T_SETTLE, _batch_kernel, _method, _validated)
 
 
 @dataclass(frozen=True)
@@ -55,7 +56,10 @@ def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Calla
     """Integrate every row of x0 (N, d) over [0, settings.horizon]; returns per-state summaries, arrays (N,): outcome
     (int8 codes of ``OUTCOMES``), t_end, t_breakdown, final_error,
     min_error, peak_u, t_first_below, t_settle, steps int32, step_limited bool) plus status (int8 status codes),
-    nfev, rejected, step_drift_max.
+    nfev, rejected, step_drift_max, and, for the families of ``closed_loop.GAIN_FAMILIES``, the law gain
+    (``closed_loop.monitors``; L: |t_Eᵀ d1E t_γ|) as gain_min (its minimum over the step times and the end) and
+    gain_end (at t_end; for a cap breakdown at the crossing, on the dense output), and beta_end, the distance from the
+    set where the error map is not differentiable at t_end (L: β = sin θ).
 
     ``loop_or_P``: a CompiledLoop (its p (n_p,) shared by all states, or (N, n_p) per state), or a parameter array
     (N, n_p) with ``fam`` given. ``settings``: a BatchSettings.
@@ -104,7 +108,7 @@ def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Calla
     finally:
         nb.set_parallel_chunksize(old_chunksize)
         nb.set_num_threads(old_threads)
-    return {
+    out = {
         "outcome": summ[:, S_OUTCOME].astype(np.int8),
         "t_end": summ[:, S_T_END].copy(),
         "t_breakdown": summ[:, S_T_BREAKDOWN].copy(),
@@ -120,6 +124,11 @@ def simulate_batch(loop_or_P, x0: np.ndarray, settings, progress: Optional[Calla
         "rejected": summ[:, S_REJECTED].astype(np.int64),
         "step_drift_max": summ[:, S_DRIFT_MAX].copy(),
     }
+    if int(fam) in cl.GAIN_FAMILIES:
+        out["gain_min"] = summ[:, S_GAIN_MIN].copy()
+        out["gain_end"] = summ[:, S_GAIN_END].copy()
+        out["beta_end"] = summ[:, S_BETA_END].copy()
+    return out
 
 
 def outcome_names(codes: np.ndarray) -> np.ndarray:

@@ -64,7 +64,8 @@ OUTCOMES = ("converged", "breakdown", "not_converged")
 CONVERGED, BREAKDOWN_OUTCOME, NOT_CONVERGED = range(3)
 (S_OUTCOME, S_STATUS, S_T_END, S_T_BREAKDOWN, S_FINAL_ERROR, S_MIN_ERROR, S_PEAK_U, S_T_FIRST_BELOW, S_T_SETTLE,
  S_STEPS, S_STEP_LIMITED, S_BELOW_SINCE, S_NFEV, S_REJECTED, S_DRIFT_MAX) = range(15)
-N_SUMMARY = 15
+S_GAIN_MIN, S_GAIN_END, S_BETA_END = 15, 16, 17  # the family's monitors (closed_loop.monitors): the law gain's min over
+N_SUMMARY = 18                                   # the step times and its value at t_end, β at t_end
 
 _BRENT_XTOL = 1e-12  # as in pipeline.sim.integrate (brentq(..., xtol=1e-12))
 _BRENT_RTOL = 4 * np.finfo(float).eps  # scipy's brentq default
@@ -347,8 +348,20 @@ def _locate_cap(fam, p, a, b, u_max, kind, t_old, h, y_old, F, n_f, ytmp, dxtmp,
 
 
 @nb.njit(cache=True)
-def _record(summ, t, err, un, tol, steps):
-    """Batch bookkeeping at a step time (pipeline.sim.batch._Tracker.record)."""
+def _record_monitors(summ, gb):
+    """The monitors (g, β) at a recorded state: S_GAIN_END ← g, S_BETA_END ← β, S_GAIN_MIN ← min (a NaN gain does not
+    lower a finite min)."""
+    g = gb[0]
+    summ[S_GAIN_END] = g
+    summ[S_BETA_END] = gb[1]
+    if np.isnan(summ[S_GAIN_MIN]) or g < summ[S_GAIN_MIN]:
+        summ[S_GAIN_MIN] = g
+
+
+@nb.njit(cache=True)
+def _record(summ, t, err, un, tol, steps, gb):
+    """Batch bookkeeping at a step time (pipeline.sim.batch._Tracker.record); gb: the monitors (gain, β) there."""
+    _record_monitors(summ, gb)
     below = err < tol
     if below and np.isnan(summ[S_T_FIRST_BELOW]):
         summ[S_T_FIRST_BELOW] = t
@@ -400,6 +413,9 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         summ[S_BELOW_SINCE] = np.nan
         summ[S_STEPS] = 0.0
         summ[S_STEP_LIMITED] = 0.0
+        summ[S_GAIN_MIN] = np.nan
+        summ[S_GAIN_END] = np.nan
+        summ[S_BETA_END] = np.nan
 
     t0 = grid[0]
     t = t0
@@ -421,7 +437,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         stats[STAT_NFEV] += 1
         un = _unorm(u)
         if track:
-            _record(summ, t, cl.error(fam, t, y, p), un, tol, steps)
+            _record(summ, t, cl.error(fam, t, y, p), un, tol, steps, cl.monitors(fam, t, y, p))
         if not (un < u_max):
             status, reason, t_end = BREAKDOWN, REASON_CAP0, t
     h_abs = 0.0
@@ -514,6 +530,9 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
                 if un > summ[S_PEAK_U]:
                     summ[S_PEAK_U] = un
                 summ[S_STEPS] = steps
+                _dense_eval(kind, t_cut, t_old, h, y, F, n_f, ytmp)  # the state at the cap crossing
+                cl.project(fam, ytmp, p)
+                _record_monitors(summ, cl.monitors(fam, t_cut, ytmp, p))
             break
         if not _all_finite(y_new):
             status, reason, t_end = BREAKDOWN, REASON_NONFINITE, t
@@ -530,7 +549,7 @@ def _solve(fam, p, x0, t_bound, grid, tab, kind, err_exp, ctrl, rtol, atol, max_
         cl.field(fam, t, y, p, K[0], dxtmp)  # FSAL refresh at the projected state (its u is not needed)
         stats[STAT_NFEV] += 1
         if track:
-            _record(summ, t, cl.error(fam, t, y, p), un, tol, steps)
+            _record(summ, t, cl.error(fam, t, y, p), un, tol, steps, cl.monitors(fam, t, y, p))
         if t >= t_bound:
             break
         if max_steps > 0 and steps >= max_steps:

@@ -3,8 +3,9 @@
     python -m pipeline.stages.figures
 
 Each family's figure module (``pipeline.plots.FIGURES``) says which figures it draws (``figures(run_id, meta, traj)`` per run and, optionally,
-``group_figures(runs)`` across runs of the same family). A run that stopped early is drawn up to where it ended,
-with a dashed line and its status.
+``group_figures(runs)`` across runs of the same family). The paper's concept figures (``pipeline.plots.concepts``:
+figures/s2_run2_transport_maps, figures/so3_ic1_d1E_field) are drawn from their runs when those are listed. A run
+that stopped early is drawn up to where it ended, with a dashed line and its status.
 
 Every run is read and checked and every figure drawn in memory before the first file is written: a bad input is
 named in one line (exit status 2) and figures/ stays as it was (``persist: true`` in dvc.yaml). One writer at a time
@@ -17,6 +18,7 @@ import sys
 from pathlib import Path
 
 from ..plots import FIGURES
+from ..plots.concepts import CONCEPT_FIGURES
 from . import io
 from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
 
@@ -48,6 +50,13 @@ def draw(results: Path, pipeline: Path | str) -> list[tuple[str, object]]:
         except (KeyError, ValueError, TypeError, IndexError) as exc:
             raise BadInput(f"runs of family {family_name} ({', '.join(runs)}): cannot draw the comparison figures "
                            f"({type(exc).__name__}: {exc})") from None
+    runs_by_id = {run_id: mt for runs in loaded.values() for run_id, mt in runs.items()}
+    for stem, (run_id, maker, _caption) in CONCEPT_FIGURES.items():  # the paper's concept figures, from their run
+        if run_id in runs_by_id:
+            try:
+                figs.append((stem, maker(*runs_by_id[run_id])))
+            except (KeyError, ValueError, TypeError, IndexError) as exc:
+                raise BadInput(f"{paths[run_id]}: cannot draw {stem} ({type(exc).__name__}: {exc})") from None
     return figs
 
 

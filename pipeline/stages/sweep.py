@@ -33,7 +33,7 @@ from hydra import compose
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from ..analysis.basin import study_summary
+from ..analysis.basin import breakdown_mechanism, study_summary
 from ..families import FAMILIES
 from ..sim.batch import BatchSettings, outcome_names, simulate_batch
 from ..spec import ConfigError, RunSpec, SweepSpec, config_hash
@@ -84,6 +84,8 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.
     f_diss = _scalar(f_diss)
     out = {k: v for k, v in res.items() if not k.startswith("_")}
     out["outcome"] = outcome_names(out["outcome"]).astype(str)
+    if "gain_end" in out:  # a family with a law gain: the breakdown mechanism of every row
+        out["mechanism"] = breakdown_mechanism(out["outcome"], out["gain_end"], out["beta_end"]).astype(str)
     return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
 
 

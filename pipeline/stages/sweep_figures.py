@@ -1,5 +1,5 @@
 """Stage ``sweep_figures``: results/sweeps/<name>/ → <out>/<name>_basin, <name>_peak_u and <name>_grid_<law>
-(each .pdf and .png).
+(each .pdf and .png), and for a study on L (outcomes with ``initial_arc``) <name>_breakdown_on_L.
 
     python -m pipeline.stages.sweep_figures --sweep results/sweeps/s2_basin --out results/sweeps/s2_basin/figures
 
@@ -13,12 +13,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..plots.basin import basin_figure, grid_figure, peak_u_figure
+from ..plots.basin import basin_figure, breakdown_location_figure, grid_figure, peak_u_figure
 from ..spec import ConfigError, name
 from . import io
 from .results import BadInput, fail, read_json_file, read_table
 
 OUTCOME_COLUMNS = ("part", "law", "outcome", "initial_angle", "initial_rel_speed", "peak_u")
+LISSAJOUS_COLUMNS = {"initial_arc", "initial_speed", "gamma_ref0_x", "gamma_ref0_y", "gamma_ref0_z"}
 
 
 def draw(d: Path) -> list[tuple[str, object]]:
@@ -40,6 +41,8 @@ def draw(d: Path) -> list[tuple[str, object]]:
         figs = [(f"{study}_basin", basin_figure(basin, summary.get("family", "s2"))),
                 (f"{study}_peak_u", peak_u_figure(basin, summary.get("u_max")))]
         figs += [(f"{study}_grid_{law}", grid_figure(summary["grid"], law)) for law in dict.fromkeys(laws)]
+        if LISSAJOUS_COLUMNS <= set(basin.columns):  # where on L the starts break down (issue 11, item 4)
+            figs.append((f"{study}_breakdown_on_L", breakdown_location_figure(basin)))
     except (KeyError, ValueError, TypeError, IndexError) as exc:
         raise BadInput(f"{d}: cannot draw the study's figures ({type(exc).__name__}: {exc})") from None
     return figs
