@@ -49,26 +49,36 @@ def summarise(outcome: np.ndarray, peak_u: np.ndarray, t_breakdown: np.ndarray, 
 FOLD_GAIN = 1e-2
 """A breakdown is a fold of d1E when the law gain |t_Eᵀ d1E t_γ| at breakdown is below this (the cap u_max = 1e4
 is then reached with |t_Eᵀ b| ≤ 1e2)."""
+FOLD_RATIO = 0.5
+"""... or when the gain fell into the breakdown: its value there is its minimum over the run and at most FOLD_RATIO
+times its initial value (|u| = |t_Eᵀ b|/g, and b grows with |γ̇|², which the law drives up as g falls: the cap is
+reached before g is small)."""
 BETA_TOL = 5e-2
-"""A breakdown (not a fold) is at the set where E is not differentiable when β = sin θ at breakdown is below this."""
+"""A breakdown (not a fold by FOLD_GAIN) is at the set where E is not differentiable when β = sin θ there is below
+this."""
 MECHANISMS = ("fold", "nondifferentiable", "cap")
 
 
-def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, beta_end: np.ndarray,
-                        fold_gain: float = FOLD_GAIN, beta_tol: float = BETA_TOL) -> np.ndarray:
-    """Per row, why a breakdown broke down, from the batch's monitors at breakdown: the law gain g = |t_Eᵀ d1E t_γ|
-    (``gain_end``) and β = sin θ (``beta_end``). |u| = |t_Eᵀ b|/g reached the cap because
+def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, gain_min: np.ndarray, gain_start: np.ndarray,
+                        beta_end: np.ndarray, fold_gain: float = FOLD_GAIN, fold_ratio: float = FOLD_RATIO,
+                        beta_tol: float = BETA_TOL) -> np.ndarray:
+    """Per row, why a breakdown broke down, from the law gain g = |t_Eᵀ d1E t_γ| (at breakdown ``gain_end``, its
+    minimum over the run ``gain_min``, at t = 0 ``gain_start``) and β = sin θ at breakdown (``beta_end``), in order:
+
     ``fold``: g < fold_gain — d1E restricted to L folds, the law's 1×1 system loses its coefficient;
-    ``nondifferentiable``: else, β < beta_tol or g not finite — γ nearly ∥ γ_r, where E of eq. ``confige`` is not
+    ``nondifferentiable``: else β < beta_tol or g not finite — γ nearly ∥ γ_r, where E of eq. ``confige`` is not
     differentiable and b (E's second derivatives, ∝ 1/β³) blows up;
-    ``cap``: else — |t_Eᵀ b| large away from both.
-    Rows that did not break down get ``""``. outcome: names ``(N,)``; gain_end, beta_end ``(N,)`` → ``(N,)`` str."""
+    ``fold``: else g = gain_min (to 1e-9 relative) and g ≤ fold_ratio · gain_start — the gain fell into the breakdown;
+    ``cap``: otherwise (|u| reached the cap with the gain neither small nor falling).
+
+    Rows that did not break down get ``""``. Every argument ``(N,)`` → ``(N,)`` object array of str."""
     outcome = np.asarray(outcome).astype(str)
-    g = np.asarray(gain_end, dtype=float)
-    b = np.asarray(beta_end, dtype=float)
+    g, gm, g0, b = (np.asarray(a, dtype=float) for a in (gain_end, gain_min, gain_start, beta_end))
     with np.errstate(invalid="ignore"):
+        falling = (g <= gm * (1 + 1e-9)) & (g <= fold_ratio * g0)
         mech = np.where(g < fold_gain, "fold",
-                        np.where(~np.isfinite(g) | ~(b >= beta_tol), "nondifferentiable", "cap"))
+                        np.where(~np.isfinite(g) | ~(b >= beta_tol), "nondifferentiable",
+                                 np.where(falling, "fold", "cap")))
     return np.where(outcome == "breakdown", mech, "").astype(object)
 
 

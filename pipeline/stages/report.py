@@ -155,6 +155,14 @@ def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path)
         rows.append([law, *[_count_ci(k[c], k["n"]) for c in ("converged", "breakdown", "step_limited", "not_converged")],
                      (rec.get("peak_u_quantiles") or {}).get("q50")])
     lines += [to_markdown(header, rows), ""]
+    mech = {law: rec["breakdown_mechanisms"] for law, rec in (summary.get("laws") or {}).items()
+            if rec.get("breakdown_mechanisms")}
+    if mech:  # a family with a law gain (L): why the breakdowns broke down (analysis.basin.breakdown_mechanism)
+        lines += ["Breakdown mechanism, from the law gain |t_Eᵀ d1E t_γ| and β = sin θ at breakdown (`fold`: gain "
+                  "below FOLD_GAIN, the fold of d1E; `nondifferentiable`: β below BETA_TOL, γ nearly ∥ γ_r where E is "
+                  "not differentiable; `cap`: neither): "
+                  + "; ".join(f"{law}: " + ", ".join(f"{k} {v}" for k, v in m.items()) for law, m in mech.items())
+                  + ".", ""]
     if figures_dir.exists():
         rel = Path("sweeps") / name / "figures"
         lines += [f"![{p.stem}]({rel / p.name})" for p in sorted(figures_dir.glob("*.png"))] + [""]

@@ -84,8 +84,9 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.
     f_diss = _scalar(f_diss)
     out = {k: v for k, v in res.items() if not k.startswith("_")}
     out["outcome"] = outcome_names(out["outcome"]).astype(str)
-    if "gain_end" in out:  # a family with a law gain: the breakdown mechanism of every row
-        out["mechanism"] = breakdown_mechanism(out["outcome"], out["gain_end"], out["beta_end"]).astype(str)
+    if "gain_end" in out:  # a family with a law gain (its sampler gives initial_gain): every row's breakdown mechanism
+        out["mechanism"] = breakdown_mechanism(out["outcome"], out["gain_end"], out["gain_min"], cols["initial_gain"],
+                                               out["beta_end"]).astype(str)
     return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
 
 

@@ -10,7 +10,8 @@ from scipy.optimize import brentq
 
 from pipeline.families import lissajous as fam
 from pipeline.sim.batch import BatchSettings, simulate_batch
-from pipeline.analysis.basin import BETA_TOL, FOLD_GAIN, breakdown_mechanism
+from pipeline.analysis.basin import BETA_TOL, FOLD_GAIN, FOLD_RATIO, MECHANISMS, breakdown_mechanism
+from pipeline.sim.integrate import simulate
 
 
 def _psi1(t):
@@ -69,24 +70,29 @@ def test_gain_is_not_finite_where_E_is_not_differentiable():
 
 
 def test_batch_records_the_gain_and_the_mechanism_follows_it(make_spec):
-    """The batch's gain_min/gain_end on L (run-2 reference and gains): gain_min ≤ gain_end for every row, gain_end of a
-    row that ran to the horizon equals the kernel gain at the end state of the single run (to 1e-5, the batch and the
-    single run share the stepping core); and ``breakdown_mechanism`` labels exactly the breakdown rows — ``fold`` iff
-    the gain at breakdown is below FOLD_GAIN."""
+    """The batch's monitors on L (run-2 reference and gains, 24 sampled starts, 3 s): gain_min ≤ gain_end; for rows
+    that ran to the horizon gain_end and beta_end equal the kernel gain and sin θ at the single run's end state (same
+    stepping core and tolerances, 1e-6); ``breakdown_mechanism`` labels exactly the breakdown rows, by its rules."""
     spec = make_spec("experiment=lissajous_run2", "controller=agat_exact", "horizon=3.0", "controller.u_max=1e4")
-    x0, _ = fam.basin_initial_states(spec, 7, 24, 1.0)
-    out = simulate_batch(fam.build(spec), x0, BatchSettings(horizon=3.0, u_max=1e4, rtol=1e-8, atol=1e-10))
-    g_min, g_end = out["gain_min"], out["gain_end"]
-    assert np.all(g_min[np.isfinite(g_end)] <= g_end[np.isfinite(g_end)])
+    x0, cols = fam.basin_initial_states(spec, 7, 24, 1.0)
+    sol = spec.solver
+    out = simulate_batch(fam.build(spec), x0, BatchSettings(horizon=3.0, u_max=1e4, rtol=sol.rtol, atol=sol.atol,
+                                                            max_step=sol.max_step))
+    g_min, g_end, b_end = out["gain_min"], out["gain_end"], out["beta_end"]
+    fin = np.isfinite(g_end)
+    assert np.all(g_min[fin] <= g_end[fin])
     names = np.asarray(["converged", "breakdown", "not_converged"], dtype=object)[out["outcome"]]
-    mech = breakdown_mechanism(names, g_end, out["beta_end"])
-    assert set(mech[names != "breakdown"]) <= {""}
-    assert all(m in ("fold", "cap", "nondifferentiable") for m in mech[names == "breakdown"])
-    assert np.array_equal(mech == "nondifferentiable", (names == "breakdown") & (g_end >= FOLD_GAIN) & (out["beta_end"] < BETA_TOL))
-    assert np.array_equal(mech == "fold", (names == "breakdown") & (g_end < FOLD_GAIN))
-    from pipeline.sim.integrate import simulate
-    ok = np.flatnonzero(out["status"] == 0)[:3]
-    for i in ok:
-        res = simulate(fam.build(spec), x0[i], 3.0, 0.01, spec.solver, 1e4)
-        qr, _, _ = fam.reference(spec.experiment.reference, res.t[-1])
-        assert abs(fam.law_gain(res.x[-1, 0:3], qr) - g_end[i]) < 1e-5
+    assert (names == "breakdown").any() and (names != "breakdown").any()  # both kinds of row are exercised
+    g0 = cols["initial_gain"]
+    mech = breakdown_mechanism(names, g_end, g_min, g0, b_end)
+    brk = names == "breakdown"
+    assert set(mech[~brk]) == {""} and set(mech[brk]) <= set(MECHANISMS)
+    nondiff = brk & (g_end >= FOLD_GAIN) & (b_end < BETA_TOL)
+    falling = (g_end <= g_min * (1 + 1e-9)) & (g_end <= FOLD_RATIO * g0)
+    np.testing.assert_array_equal(mech == "nondifferentiable", nondiff)
+    np.testing.assert_array_equal(mech == "fold", brk & ((g_end < FOLD_GAIN) | (~nondiff & falling)))
+    for i in np.flatnonzero(out["status"] == 0)[:3]:
+        res = simulate(fam.build(spec), x0[i], 3.0, 0.01, sol, 1e4)
+        q, (qr, _, _) = res.x[-1, 0:3], fam.reference(spec.experiment.reference, res.t[-1])
+        assert abs(fam.law_gain(q, qr) - g_end[i]) < 1e-6
+        assert abs(np.linalg.norm(np.cross(q, qr)) / (np.linalg.norm(q) * np.linalg.norm(qr)) - b_end[i]) < 1e-6
