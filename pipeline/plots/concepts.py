@@ -133,7 +133,6 @@ def d1E_field_figure(meta: dict, traj, n: int = 12):
         ax.quiver(*a["phi"].T, *(s * a["d1E"]).T, color=D1_COLOR, linewidth=1.0, arrow_length_ratio=0.25,
                   label=rf"$\mathrm{{d}}\varphi(\mathrm{{d}}_1E(\dot g))$ (×{s:.2g})")
         ax.set_xlim(-lim, lim), ax.set_ylim(-lim, lim), ax.set_zlim(-lim, lim)
-        ax.locator_params(nbins=4)
         ax.set_xlabel(r"$\varphi_1$ [rad]"), ax.set_ylabel(r"$\varphi_2$ [rad]"), ax.set_zlabel(r"$\varphi_3$ [rad]")
         ax.set_title(rf"$\mathrm{{d}}_1E(\dot g)$ is a vector field along $E(t)$: {meta.get('run_id', '')}", fontsize=7)
         style.legend_below(fig, *ax.get_legend_handles_labels(), ncol=2, fontsize=6)

@@ -97,6 +97,7 @@ def axes_3d(title: str = ""):
         fig = plt.figure(figsize=(COLUMN_WIDTH_IN, COLUMN_WIDTH_IN), layout="constrained")
         ax = fig.add_subplot(projection="3d")
         ax.set_box_aspect((1, 1, 1), zoom=0.85)  # room for the z label inside the column-wide square
+        ax.locator_params(nbins=4)  # tick labels that do not collide at this size
         ax.set_xlabel("$x$")
         ax.set_ylabel("$y$")
         ax.set_zlabel("$z$")
