@@ -92,7 +92,7 @@ FOLD_GRID = 20000
 
 def fold_points(qr0: np.ndarray, fold_gain: float = 1e-3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(arc lengths S of the folds of d1E on L for the reference point qr0, the arc-length grid, the gain on it): the
-    local minima of g(s) = |t_Eᵀ d1E(ψ1(τ(s)), qr0) t_γ| below ``fold_gain``, refined to the grid of FOLD_GRID points."""
+    local minima of g(s) = |t_Eᵀ d1E(ψ1(τ(s)), qr0) t_γ| below ``fold_gain`` on a grid of FOLD_GRID points of ψ1."""
     tau = np.linspace(0.0, liss.TWO_PI, FOLD_GRID, endpoint=False)
     q = liss.psi1(tau)
     g = lissajous.law_gain(q, np.broadcast_to(qr0, q.shape))

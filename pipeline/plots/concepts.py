@@ -47,8 +47,8 @@ def _vec(traj, name: str, k) -> np.ndarray:
 
 def transport_arrows(traj, n: int = N_INSTANTS, t_w: float | None = S2_WINDOW, errmap=S2_ERROR_MAP) -> dict:
     """The arrows of ``2transportmaps`` at n instants in the window [0, t_w] of an S² trajectory (columns gamma_*,
-    dgamma_*, gamma_ref_*, dgamma_ref_*): {t (n,), gamma, gamma_ref, E, d1E_v = d1E(γ, γ_r) γ̇, d2E_vr = d2E(γ, γ_r) γ̇_r
-    (each (n, 3))}, with the error map's tensor kernels (``pipeline.control.error_maps``)."""
+    dgamma_*, gamma_ref_*, dgamma_ref_*): {t (n,), gamma, gamma_ref, E, d1E_v = d1E(γ, γ_r) γ̇,
+    d2E_vr = d2E(γ, γ_r) γ̇_r (each (n, 3))}, with the error map's tensor kernels (``pipeline.control.error_maps``)."""
     t = traj["t"].to_numpy()
     k = _instants(t, n, t_w)
     q, v, qr, vr = (_vec(traj, c, k) for c in ("gamma", "dgamma", "gamma_ref", "dgamma_ref"))
@@ -93,8 +93,8 @@ def transport_maps_figure(meta: dict, traj, n: int = N_INSTANTS, t_w: float = S2
                   arrow_length_ratio=0.3, label=rf"$\mathrm{{d}}_2E\,\dot\gamma_{{ref}}$ at $E$ (×{s:.2g})")
         ax.set_xlim(-1, 1), ax.set_ylim(-1, 1), ax.set_zlim(-1, 1)
         ax.view_init(elev=12, azim=-100)
-        ax.set_title(f"2transportmaps: {meta.get('run_id', '')}, $t \\in [0, {min(t_w, float(traj['t'].iloc[-1])):g}]$ s",
-                     fontsize=7)
+        t_shown = min(t_w, float(traj["t"].iloc[-1]))
+        ax.set_title(f"2transportmaps: {meta.get('run_id', '')}, $t \\in [0, {t_shown:g}]$ s", fontsize=7)
         style.legend_below(fig, *ax.get_legend_handles_labels(), ncol=2, fontsize=6)
     return fig
 
@@ -106,7 +106,7 @@ def _mat(traj, name: str, k) -> np.ndarray:
 
 def d1E_chart_arrows(traj, n: int = 12) -> dict:
     """The arrows of the SO(3) concept figure at n instants of a trajectory (columns R_ij, R_ref_ij, Omega_*):
-    {t (n,), phi = log E (n, 3), d1E = J_r(φ)⁻¹ vee(E⁻¹ d1E(ġ)) (n, 3), body = vee(E⁻¹ d1E(ġ)) = −RΩ (n, 3)}, E = R_r Rᵀ."""
+    {t (n,), phi = log E, d1E = J_r(φ)⁻¹ vee(E⁻¹ d1E(ġ)), body = vee(E⁻¹ d1E(ġ)) = −RΩ (each (n, 3))}, E = R_r Rᵀ."""
     t = traj["t"].to_numpy()
     k = _instants(t, n)
     R, Rr = _mat(traj, "R", k), _mat(traj, "R_ref", k)

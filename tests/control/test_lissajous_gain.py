@@ -96,3 +96,21 @@ def test_batch_records_the_gain_and_the_mechanism_follows_it(make_spec):
         q, (qr, _, _) = res.x[-1, 0:3], fam.reference(spec.experiment.reference, res.t[-1])
         assert abs(fam.law_gain(q, qr) - g_end[i]) < 1e-6
         assert abs(np.linalg.norm(np.cross(q, qr)) / (np.linalg.norm(q) * np.linalg.norm(qr)) - b_end[i]) < 1e-6
+
+
+def test_figure_marks_the_folds_where_the_gain_vanishes():
+    """The fold points the breakdown figure marks (``plots.basin.fold_points`` for γ_r(0) = (1, 0, 0)) are the
+    zeros of the gain found above by brentq on dθ/dτ, each within two grid spacings of arc length."""
+    from pipeline.geometry import lissajous as liss
+    from pipeline.plots.basin import FOLD_GRID, fold_points
+    qr = _psi1(0.0)
+    grid = np.linspace(0.05, 2 * np.pi - 0.05, 4000)
+    d = _dtheta(grid, qr)
+    roots = np.array([brentq(lambda s: _dtheta(s, qr), a, b, xtol=1e-14)
+                      for a, b, da, db in zip(grid[:-1], grid[1:], d[:-1], d[1:]) if da * db < 0])
+    roots = roots[np.abs(np.sin(_theta(roots, qr))) > 0.05]
+    marked, _, _ = fold_points(qr)
+    spacing = 2 * np.sqrt(14.0) * 2 * np.pi / FOLD_GRID  # two grid steps of τ in arc length (|ψ1'| ≤ √14)
+    expected = liss.arc_length(roots)
+    assert len(marked) == len(expected)
+    assert np.all(np.min(np.abs(marked[:, None] - expected[None, :]), axis=1) < spacing)

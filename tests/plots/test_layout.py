@@ -1,20 +1,22 @@
 """Every figure kind reads at column width (issue 11, item 6): rendered from small synthetic data, measured from the
 artists' window extents after ``fig.canvas.draw()``:
 
-- no legend box contains a plotted data point (line vertices, densified to 200 points per segment-free stretch, and
-  scatter offsets, in display coordinates) of any axes of its figure;
-- every visible text lies inside the figure, and every annotation / in-axes text lies inside its axes;
+- no legend box contains a plotted data point (line vertices, each segment split in 20, and scatter offsets, in
+  display coordinates) of any axes of its figure;
+- everything drawn lies inside the figure (each axes' tight bounding box — ticks, labels, title, legend, texts — and
+  the figure legends), and every annotation / text of a 2-D axes lies inside that axes;
 - panels of errors and efforts spanning more than two decades use a log y axis.
 """
+import matplotlib
 import numpy as np
 import pandas as pd
-import pytest
 from matplotlib.collections import PathCollection
 from matplotlib.legend import Legend
 
 from pipeline.plots import basin, concepts, lissajous, s2, so3, style
 
 TOL_PX = 1.0
+matplotlib.rcParams["figure.max_open_warning"] = 0  # the ~20 figures are kept for the three checks
 
 
 # ------------------------------------------------------------------------------------------ synthetic data --
