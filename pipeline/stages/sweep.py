@@ -8,7 +8,9 @@ batched simulator.
         sweep.shard=0,1,2,3
     python -m pipeline.stages.sweep_merge --shards results/multirun/s2_basin --out results/sweeps/s2_basin
 
-Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
+Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell; for a family with a law
+gain, L, also the batch's gain_min, gain_end, beta_end and the row's breakdown ``mechanism``,
+``analysis.basin.breakdown_mechanism``) and, last, summary.json
 (per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance). A shard
 (``sweep.shard=i`` of ``sweep.shards=k``) samples all n states from the study's seed and integrates the contiguous
 block i of them; ``sweep_merge`` joins the k shards into the table and summary of the unsharded study.
