@@ -31,3 +31,20 @@ def test_summary_fractions_sum_to_one_and_ignore_infinite_peaks():
     assert sum(v["count"] for v in out["fractions"].values()) == 4
     assert out["fractions"]["breakdown"]["fraction"] == 0.5
     assert out["peak_u_quantiles"]["q50"] == 3.0 and out["step_limited"] == 1
+
+
+def test_mechanism_counts_reach_the_summary_and_the_report(tmp_path):
+    """A table with a mechanism column: study_summary counts each mechanism per law over the breakdown rows, and the
+    report's basin section prints those counts."""
+    import pandas as pd
+    from pipeline.analysis.basin import MECHANISMS, study_summary
+    from pipeline.stages.report import basin_section
+    table = pd.DataFrame({"part": "basin", "law": "agat_exact", "kp": 1.0, "f_diss": -1.0,
+                          "outcome": ["breakdown", "breakdown", "breakdown", "converged"],
+                          "mechanism": ["fold", "fold", "cap", ""], "peak_u": [1e4, 1e4, 1e4, 3.0],
+                          "t_breakdown": [0.1, 0.2, 0.3, float("nan")], "step_limited": False})
+    per_law, _ = study_summary(table)
+    assert per_law["agat_exact"]["breakdown_mechanisms"] == {"fold": 2, "nondifferentiable": 0, "cap": 1}
+    assert set(per_law["agat_exact"]["breakdown_mechanisms"]) == set(MECHANISMS)
+    text = "\n".join(basin_section("lissajous_basin", {"n": 4, "laws": per_law}, tmp_path / "none", tmp_path))
+    assert "agat_exact: fold 2, nondifferentiable 0, cap 1" in text
