@@ -1,5 +1,6 @@
-"""Summaries of a basin study (pure functions): outcome fractions with Wilson intervals, |u| quantiles, and the
-outcome class of one single-run trajectory by the batch rule."""
+"""Summaries of a basin study (pure functions): outcome fractions with Wilson intervals, |u| quantiles, the
+breakdown mechanism of a row (from the law gain the batch records), and the outcome class of one single-run
+trajectory by the batch rule."""
 from __future__ import annotations
 
 import math
@@ -41,6 +42,42 @@ def summarise(outcome: np.ndarray, peak_u: np.ndarray, t_breakdown: np.ndarray, 
             "step_limited": int(np.sum(step_limited))}
 
 
+FOLD_GAIN = 1e-2
+"""A breakdown is a fold of d1E when the law gain |t_Eᵀ d1E t_γ| at breakdown is below this (the cap u_max = 1e4
+is then reached with |t_Eᵀ b| ≤ 1e2)."""
+FOLD_RATIO = 0.5
+"""... or when the gain fell into the breakdown: its value there is its minimum over the run and at most FOLD_RATIO
+times its initial value (|u| = |t_Eᵀ b|/g, and b grows with |γ̇|², which the law drives up as g falls: the cap is
+reached before g is small)."""
+BETA_TOL = 5e-2
+"""A breakdown (not a fold by FOLD_GAIN) is at the set where E is not differentiable when β = sin θ there is below
+this."""
+MECHANISMS = ("fold", "nondifferentiable", "cap")
+
+
+def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, gain_min: np.ndarray, gain_start: np.ndarray,
+                        beta_end: np.ndarray, fold_gain: float = FOLD_GAIN, fold_ratio: float = FOLD_RATIO,
+                        beta_tol: float = BETA_TOL) -> np.ndarray:
+    """Per row, why a breakdown broke down, from the law gain g = |t_Eᵀ d1E t_γ| (at breakdown ``gain_end``, its
+    minimum over the run ``gain_min``, at t = 0 ``gain_start``) and β = sin θ at breakdown (``beta_end``), in order:
+
+    ``fold``: g < fold_gain — d1E restricted to L folds, the law's 1×1 system loses its coefficient;
+    ``nondifferentiable``: else β < beta_tol or g not finite — γ nearly ∥ γ_r, where E of eq. ``confige`` is not
+    differentiable and b (E's second derivatives, ∝ 1/β³) blows up;
+    ``fold``: else g = gain_min (to 1e-9 relative) and g ≤ fold_ratio · gain_start — the gain fell into the breakdown;
+    ``cap``: otherwise (|u| reached the cap with the gain neither small nor falling).
+
+    Rows that did not break down get ``""``. Every argument ``(N,)`` → ``(N,)`` object array of str."""
+    outcome = np.asarray(outcome).astype(str)
+    g, gm, g0, b = (np.asarray(a, dtype=float) for a in (gain_end, gain_min, gain_start, beta_end))
+    with np.errstate(invalid="ignore"):
+        falling = (g <= gm * (1 + 1e-9)) & (g <= fold_ratio * g0)
+        mech = np.where(g < fold_gain, "fold",
+                        np.where(~np.isfinite(g) | ~(b >= beta_tol), "nondifferentiable",
+                                 np.where(falling, "fold", "cap")))
+    return np.where(outcome == "breakdown", mech, "").astype(object)
+
+
 def classify_trajectory(t: np.ndarray, error: np.ndarray, status: str, tol: float = 1e-3) -> str:
     """The outcome class of one sampled trajectory by the same rule as ``simulate_batch`` (for the single-run path):
     converged iff the run reached T and the error settles below ``tol`` (``analysis.settling_time`` exists)."""
@@ -58,7 +95,10 @@ def _rows(table: pd.DataFrame, **match) -> pd.DataFrame:
 
 def _summary_of(rows: pd.DataFrame) -> dict:
     codes = rows["outcome"].map({name: i for i, name in enumerate(OUTCOMES)}).to_numpy()
-    return summarise(codes, rows["peak_u"].to_numpy(), rows["t_breakdown"].to_numpy(), rows["step_limited"].to_numpy())
+    out = summarise(codes, rows["peak_u"].to_numpy(), rows["t_breakdown"].to_numpy(), rows["step_limited"].to_numpy())
+    if "mechanism" in rows:
+        out["breakdown_mechanisms"] = {m: int(np.sum(rows["mechanism"] == m)) for m in MECHANISMS}
+    return out
 
 
 def study_summary(table: pd.DataFrame) -> tuple[dict, list[dict]]:

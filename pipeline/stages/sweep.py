@@ -8,7 +8,9 @@ batched simulator.
         sweep.shard=0,1,2,3
     python -m pipeline.stages.sweep_merge --shards results/multirun/s2_basin --out results/sweeps/s2_basin
 
-Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell) and, last, summary.json
+Writes results/sweeps/<name>/outcomes.parquet (one row per initial state × law × grid cell; for a family with a law
+gain, L, also the batch's gain_min, gain_end, beta_end and the row's breakdown ``mechanism``,
+``analysis.basin.breakdown_mechanism``) and, last, summary.json
 (per law: outcome fractions with 95 % Wilson intervals, |u| quantiles; the grid; config, seed, provenance; timings and
 host only in the untracked ``results/.volatile/sweeps/<name>.json``). A shard
 (``sweep.shard=i`` of ``sweep.shards=k``) samples all n states from the study's seed and integrates the contiguous
@@ -35,7 +37,7 @@ from hydra import compose
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from ..analysis.basin import study_summary
+from ..analysis.basin import breakdown_mechanism, study_summary
 from ..families import FAMILIES
 from ..sim.batch import BatchSettings, outcome_names, simulate_batch
 from ..spec import ConfigError, RunSpec, SweepSpec, config_hash
@@ -94,6 +96,9 @@ def _frame(res: dict, cols: dict, law: str, kp: float, f_diss, part: str) -> pd.
     f_diss = _scalar(f_diss)
     out = {k: v for k, v in res.items() if not k.startswith("_")}
     out["outcome"] = outcome_names(out["outcome"]).astype(str)
+    if "gain_end" in out:  # a family with a law gain (its sampler gives initial_gain): every row's breakdown mechanism
+        out["mechanism"] = breakdown_mechanism(out["outcome"], out["gain_end"], out["gain_min"], cols["initial_gain"],
+                                               out["beta_end"]).astype(str)
     return pd.DataFrame({"part": part, "law": law, "kp": kp, "f_diss": f_diss, **cols, **out})
 
 
