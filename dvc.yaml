@@ -120,6 +120,30 @@ stages:
           cache: false
           persist: true
 
+  # The paper rebuilt (issue 16): its source (committed copy in paper/source/) with every empty \includegraphics
+  # filled from figures/ (map: conf/paper.yaml), and its PDF where latexmk/pdflatex is installed (without TeX the
+  # stage keeps the committed PDF and says how to get TeX; it never needs root).
+  paper:
+    cmd: python -m pipeline.stages.paper
+    deps:
+      - pipeline/stages/paper.py
+      - conf/paper.yaml
+      - paper/source/almost-global-tracking.tex
+      - figures
+    outs:
+      - paper/almost-global-tracking.tex:
+          cache: false
+          persist: true
+      - paper/almost-global-tracking.pdf:
+          cache: false
+          persist: true
+      - paper/figures:
+          cache: false
+          persist: true
+      - paper/provenance.json:
+          cache: false
+          persist: true
+
 plots:
   - results/plots:
       x: t

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import lissajous as liss
-from . import style
+from . import panels, style
 
 
 def _curve_axes(title: str = ""):
@@ -33,8 +33,11 @@ def curve_paths_figure(ref, sys_, title: str = ""):
 
 
 def figures(run_id: str, meta: dict, traj) -> dict:
-    """Per run: coordinates (paper liss11–liss13 / liss21–liss23), error (log) and |u|, a 3-D view of L."""
-    return style.embedded_run_figures(run_id, meta, traj, curve_paths_figure, "lissajous3d", "arc-length error")
+    """Per run: coordinates (paper liss11–liss13 / liss21–liss23), error (log) and |u|, a 3-D view of L; and the
+    paper-sized panels, one per coordinate (``panels.coordinate_panels``)."""
+    ref, sys_ = style.embedded_paths(traj)
+    return {**style.embedded_run_figures(run_id, meta, traj, curve_paths_figure, "lissajous3d", "arc-length error"),
+            **panels.coordinate_panels(traj["t"].to_numpy(), ref, sys_, meta["status"], meta["t_end"])}
 
 
 def group_figures(runs: dict) -> dict:

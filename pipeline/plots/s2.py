@@ -1,13 +1,16 @@
 """Figures of the S² runs (paper figures ``fig1``–``fig6``): coordinates, a 3-D view on the sphere, error and |u|."""
 from __future__ import annotations
 
-from . import style
+from . import panels, style
 
 
 def figures(run_id: str, meta: dict, traj) -> dict:
-    """Per run: coordinates (paper fig1–fig3 / fig4–fig6), a 3-D view on the sphere, error and |u| against t."""
-    return style.embedded_run_figures(run_id, meta, traj, style.sphere_figure, "sphere3d",
-                                         "tracking error [rad]")
+    """Per run: coordinates (paper fig1–fig3 / fig4–fig6), a 3-D view on the sphere, error and |u| against t; and
+    the paper-sized panels (``panels``): one per coordinate and three views on the sphere (the paper's 3-D rows)."""
+    ref, sys = style.embedded_paths(traj)
+    return {**style.embedded_run_figures(run_id, meta, traj, style.sphere_figure, "sphere3d", "tracking error [rad]"),
+            **panels.coordinate_panels(traj["t"].to_numpy(), ref, sys, meta["status"], meta["t_end"]),
+            **panels.sphere_view_panels(ref, sys)}
 
 
 def group_figures(runs: dict) -> dict:

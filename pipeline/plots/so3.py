@@ -1,9 +1,10 @@
 """Figures of the SO(3) runs (paper figures ``fig7``–``fig10``): entries of R(t), ‖u(t)‖ of both laws, error and ‖u‖."""
 from __future__ import annotations
 
-from . import style
+from . import panels, style
 
 LAW_LABELS = {"agat_lie": "proposed (thm2eqn)", "bullo_murray": "Bullo–Murray (132)"}
+PANEL_LABELS = {"agat_lie": "proposed", "bullo_murray": "B–M (132)"}  # the paper-sized panels' legends
 
 
 def figures(run_id: str, meta: dict, traj) -> dict:
@@ -46,17 +47,21 @@ def effort_figure(series: dict):
 
 
 def group_figures(runs: dict) -> dict:
-    """Per experiment: ``<exp>_entries`` (fig7–fig8), ``<exp>_effort`` (fig9 for so3_ic1, fig10 for so3_ic2) and
-    ``<exp>_compare`` (error and ‖u‖ on log scales)."""
+    """Per experiment: ``<exp>_entries`` (fig7–fig8), ``<exp>_effort`` (fig9 for so3_ic1, fig10 for so3_ic2),
+    ``<exp>_compare`` (error and ‖u‖ on log scales), and the paper-sized panels ``<exp>_panel_R11``, ``_panel_R12``,
+    ``_panel_effort`` (``panels``)."""
     by_exp: dict[str, dict] = {}
     for run_id, (meta, traj) in runs.items():
         exp, ctrl = run_id.split("-", 1)
-        by_exp.setdefault(exp, {})[LAW_LABELS.get(ctrl, ctrl)] = (meta, traj)
+        by_exp.setdefault(exp, {})[ctrl] = (meta, traj)
     out = {}
-    for exp, series in by_exp.items():
-        series = dict(sorted(series.items()))
+    for exp, by_ctrl in by_exp.items():
+        series = dict(sorted((LAW_LABELS.get(c, c), run) for c, run in by_ctrl.items()))
+        short = dict(sorted((PANEL_LABELS.get(c, c), run) for c, run in by_ctrl.items()))
         out[f"{exp}_entries"] = entries_figure(series)
         out[f"{exp}_effort"] = effort_figure(series)
         out[f"{exp}_compare"] = style.error_effort_figure(
             {lab: style.series(m, tr) for lab, (m, tr) in series.items()})
+        out |= {f"{exp}_{name}": fig for name, fig in panels.entry_panels(short).items()}  # paper-sized fig7/fig8
+        out[f"{exp}_panel_effort"] = panels.effort_panel(short)  # paper-sized fig9 / fig10
     return out

@@ -31,12 +31,14 @@ def figure(nrows: int = 1, height_in: float = 2.2, sharex: bool = True, **kw):
     return fig, axes[:, 0]
 
 
-def mark_end(ax, t_end: float, status: str) -> None:
-    """A dashed vertical line where a run stopped early, labelled with its status."""
+def mark_end(ax, t_end: float, status: str, fontsize: float = 6, inside: bool = False) -> None:
+    """A dashed vertical line where a run stopped early, labelled with its status (right of the line, or left of it
+    and inside the axes if ``inside``)."""
     if status != "ok":
         ax.axvline(t_end, color="k", linestyle="--", linewidth=0.7)
-        ax.annotate(status, (t_end, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -8),
-                    textcoords="offset points", fontsize=6)
+        ax.annotate(status, (t_end, 1.0), xycoords=("data", "axes fraction"), xytext=(-2 if inside else 2, -8),
+                    textcoords="offset points", fontsize=fontsize, ha="right" if inside else "left",
+                    bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.3, "alpha": 0.8} if inside else None)
 
 
 def coordinates_figure(t, ref, sys, status: str, t_end: float, labels=("x", "y", "z"), sys_label="system"):
@@ -101,12 +103,17 @@ def draw_paths_3d(ax, ref, sys) -> None:
 def sphere_figure(ref, sys, title: str = ""):
     """3-D view: both paths on a drawn unit sphere (reference blue, system red; circles mark the starts)."""
     fig, ax = axes_3d(title)
-    with plt.rc_context(STYLE):
-        uu, vv = np.meshgrid(np.linspace(0, 2 * np.pi, 48), np.linspace(0, np.pi, 24))
-        ax.plot_wireframe(np.cos(uu) * np.sin(vv), np.sin(uu) * np.sin(vv), np.cos(vv), color="0.8",
-                          linewidth=0.3)
+    draw_unit_sphere(ax)
     draw_paths_3d(ax, ref, sys)
     return fig
+
+
+def draw_unit_sphere(ax, n: int = 24, linewidth: float = 0.3) -> None:
+    """A light wireframe of the unit sphere on a 3-D axes (2n meridians, n parallels)."""
+    with plt.rc_context(STYLE):
+        uu, vv = np.meshgrid(np.linspace(0, 2 * np.pi, 2 * n), np.linspace(0, np.pi, n))
+        ax.plot_wireframe(np.cos(uu) * np.sin(vv), np.sin(uu) * np.sin(vv), np.cos(vv), color="0.8",
+                          linewidth=linewidth)
 
 
 def series(meta: dict, traj) -> tuple:
@@ -114,12 +121,17 @@ def series(meta: dict, traj) -> tuple:
     return (traj["t"].to_numpy(), traj["error"].to_numpy(), traj["u_norm"].to_numpy(), meta["status"], meta["t_end"])
 
 
+def embedded_paths(traj) -> tuple:
+    """(reference, system) paths of a run on a curve or surface in R³, each (n, 3)."""
+    return (traj[["gamma_ref_x", "gamma_ref_y", "gamma_ref_z"]].to_numpy(),
+            traj[["gamma_x", "gamma_y", "gamma_z"]].to_numpy())
+
+
 def embedded_run_figures(run_id: str, meta: dict, traj, view_3d, name_3d: str, error_label: str) -> dict:
     """The per-run figures of a curve or surface in R³: coordinates of reference and system against t (the paper's
     coordinate figures), a 3-D view (``view_3d(ref, sys, title)``), and error (log) and |u| against t."""
     t = traj["t"].to_numpy()
-    ref = traj[["gamma_ref_x", "gamma_ref_y", "gamma_ref_z"]].to_numpy()
-    sys = traj[["gamma_x", "gamma_y", "gamma_z"]].to_numpy()
+    ref, sys = embedded_paths(traj)
     return {
         "coordinates": coordinates_figure(t, ref, sys, meta["status"], meta["t_end"]),
         name_3d: view_3d(ref, sys, run_id),
