@@ -121,7 +121,7 @@ stages:
           persist: true
 
   # The paper rebuilt (issue 16): its source (committed copy in paper/source/) with every empty \includegraphics
-  # filled from figures/ (map: conf/paper.yaml), and its PDF where latexmk/pdflatex is installed (without TeX the
+  # filled from figures/ (map: conf/paper.yaml), and its PDF where pdflatex is installed (without TeX the
   # stage keeps the committed PDF and says how to get TeX; it never needs root).
   paper:
     cmd: python -m pipeline.stages.paper

@@ -43,7 +43,7 @@ from .results import REPO, BadInput, fail
 
 CONFIG = REPO / "conf" / "paper.yaml"
 GRAPHICSPATH = r"\graphicspath{{figures/}}"
-GET_TEX = "apt-get install latexmk texlive-latex-extra texlive-pictures texlive-publishers texlive-fonts-extra"
+GET_TEX = "apt-get install texlive-latex-extra texlive-pictures texlive-publishers texlive-fonts-extra"
 ENGINES = ("pdflatex",)  # latexmk would insist on BibTeX for the absent aps1.bib and fail; pdflatex twice suffices
 
 EMPTY_GRAPHICS = re.compile(r"\\includegraphics(\[[^\]]*\])?\s*(\{\s*\})")
@@ -289,6 +289,10 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError("paper.source", paper["source"], f"not found under {root}",
                               f"copy the paper's source there, e.g. from {paper.get('upstream', '../shared/paper')}")
         source = source_path.read_text(encoding="utf-8")
+        upstream = root / paper.get("upstream", "")
+        if paper.get("upstream") and upstream.is_file() and upstream.read_text(encoding="utf-8") != source:
+            print(f"warning: {paper['upstream']} differs from {paper['source']} (the stage reads the committed copy; "
+                  "copy the new source over to use it)", file=sys.stderr)
         source_envs = empty_figures(source)
         check_map(source_envs, envs)
         figures, out = root / paper["figures"], root / paper["out"]

@@ -184,7 +184,7 @@ def mini_repo(tmp_path):
 
 
 def test_stage_without_tex_writes_the_source_says_how_to_get_the_pdf_and_succeeds(mini_repo, monkeypatch, capsys):
-    """No latexmk/pdflatex on PATH: exit 0, the filled source, the enlarged figures (box = original / scale) and
+    """No pdflatex on PATH: exit 0, the filled source, the enlarged figures (box = original / scale) and
     provenance written, no PDF, and one line naming the packages that give the PDF."""
     monkeypatch.setattr(paper.shutil, "which", lambda name: None)
     rc = paper.main(["--config", str(mini_repo / "conf" / "paper.yaml"), "--root", str(mini_repo)])
