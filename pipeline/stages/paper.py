@@ -335,13 +335,17 @@ def main(argv: list[str] | None = None) -> int:
                                   "scale": slot.scale}
                            for env, src in zip(envs, source_envs)
                            for (name, fig), slot in zip(env["panels"].items(), src.slots)},
-                "pdf": {"engine": engine, "sha256": sha256(built)} if built is not None else None,
+                "pdf": ({"engine": engine, "sha256": sha256(built), "rebuilt": True} if built is not None else
+                        {"engine": None, "rebuilt": False,  # the PDF in place (if any) is from an earlier build
+                         "sha256": sha256(pdf_out.read_bytes()) if pdf_out.is_file() else None}),
                 **provenance()})
     except (BadInput, ConfigError, io.Locked) as err:
         return fail(err)
     print(f"wrote {out} ({sum(len(e.slots) for e in source_envs)} figures filled) and {len(copies)} figures to "
           f"{out.parent / 'figures'}/")
-    if engine is None:
+    if engine is None and args.engine == "none":
+        print(f"{pdf_out.name} not rebuilt (--engine none)")
+    elif engine is None:
         print(f"no TeX engine (pdflatex) found: {pdf_out.name} not rebuilt; for the PDF: {GET_TEX}, "
               "then rerun `dvc repro paper`")
     else:
