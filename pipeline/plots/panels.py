@@ -13,7 +13,7 @@ import numpy as np
 
 from . import style
 
-TEXTWIDTH_IN = 516 / 72  # IEEEtran journal \textwidth
+TEXTWIDTH_IN = 516 / 72.27  # IEEEtran journal \textwidth: 516 TeX points
 SUBFIG_15_IN = 0.15 * TEXTWIDTH_IN
 SUBFIG_18_IN = 0.18 * TEXTWIDTH_IN
 TICKS = {"labelsize": 5, "length": 2.0, "width": 0.4, "pad": 1.5}
