@@ -1,4 +1,5 @@
-# Theorem 1 (thm11) literally as printed, term by term, with its printed signs (see ERRATA.md).
+# Theorem 1 (thm11) with its printed signs and terms, evaluated with the corrected error map and tensors
+# ("printed signs, corrected tensors"; see ERRATA.md). agat_literal also uses the printed tensors.
 name: agat_printed
 law: agat
 variant: printed

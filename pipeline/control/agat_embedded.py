@@ -1,6 +1,6 @@
 r"""Theorem 1 (``thm11``): the AGAT law on an embedded manifold M ⊂ Rᵐ, in ambient coordinates.
 
-Two variants, chosen by ``controller.variant``:
+Three variants, chosen by ``controller.variant``:
 
 ``exact`` — derived here from the chain rule, so that the error trajectory obeys the designed error dynamics
 ``errdyn`` exactly.
@@ -35,9 +35,17 @@ Two variants, chosen by ``controller.variant``:
     d1E(u) = P_{T_E}( −K_p ∇ψ(E) + F_diss Ė − d1d1E(γ̇, γ̇) + d2d1E(γ̇_r, γ̇) + d/dt(d2E γ̇_r) ),   P^⊥_γ u = 0,
 
     with d/dt(d2E γ̇_r) = d1d2E(γ̇, γ̇_r) + d2d2E(γ̇_r, γ̇_r) + d2E γ̈_r, solved in the same least-squares sense.
+    E and its tensors are the corrected ones (the exact derivatives of the corrected map): "printed signs,
+    corrected tensors".
+
+``literal`` — ``thm11`` as printed *and* the example's printed formulas: the ``printed`` law evaluated with the
+    printed error map and tensors (``error_maps.printed_code_k``: on S² eq. ``126`` and the tensors after it, which
+    differentiate the mirrored map and carry sqrt(1 − c) in d1E; on L ``confige`` with the printed ``onet``/``twot``),
+    and on S² P_{D_E} as eq. ``125`` writes it, −Ê² = |E|² I − E Eᵀ, at the printed E (not a unit vector). What the
+    printed text does when run as written; the recorded error, E_cl and metrics still use the corrected map.
 
 Kernels. ``agat_u_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, out)`` is the law for one state, with the
-variant as a code (``VARIANT_EXACT = 0``, ``VARIANT_PRINTED = 1``), the manifold and the error map as kernel codes
+variant as a code (``VARIANT_EXACT = 0``, ``VARIANT_PRINTED = 1``, ``VARIANT_LITERAL = 2``), the manifold and the error map as kernel codes
 (``pipeline.geometry.embedded``, ``pipeline.control.error_maps``) and ψ(x) = ⟨a, x⟩ given by its direction a. The
 functions below are its broadcasting batch wrappers and take the objects (``manifold.kernel_code``,
 ``errmap.kernel_code``, ``nav.direction``).
@@ -56,9 +64,10 @@ from . import error_maps as em_k
 from .error_maps import ErrorMap
 from .navigation import LinearNavigation
 
-VARIANTS = ("exact", "printed")
+VARIANTS = ("exact", "printed", "literal")
 VARIANT_EXACT = 0
 VARIANT_PRINTED = 1
+VARIANT_LITERAL = 2
 
 PINV_RCOND = 1e-10
 """Relative cut-off of the pseudo-inverse: singular values below ``PINV_RCOND × σ_max`` count as zero."""
@@ -137,7 +146,7 @@ def min_norm_k(M, b, out):
 @kernel
 def law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
     """The law's linear system M u = b, M = P_{T_E} d1E P_{T_γ}, b = P_{T_E} rhs (module docstring, variant code
-    ``variant``: 0 exact, 1 printed). Writes M (3 × 3) and b (3)."""
+    ``variant``: 0 exact, 1 printed, 2 literal). Writes M (3 × 3) and b (3)."""
     buf = np.empty(99)  # one allocation: E 3, A1 9, A2 9, T 27, PE 9, Pq 9, W 9, eight 3-vectors 24
     E = buf[0:3]
     A1 = buf[3:12].reshape((3, 3))
@@ -148,6 +157,8 @@ def law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
     W = buf[66:75].reshape((3, 3))
     w = buf[75:99].reshape((8, 3))
     Edot, d11, d12, d21, d22, A2ar, aN, rhs = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
+    if variant == VARIANT_LITERAL:
+        em = em_k.printed_code_k(em)
     em_k.E_k(em, q, qr, E)
     em_k.d1E_k(em, q, qr, A1)
     em_k.d2E_k(em, q, qr, A2)
@@ -174,6 +185,11 @@ def law_system_k(variant, kp, f_diss, man, em, a, q, v, qr, vr, ar, M, b):
             designed = -kp * a[i] + f_diss * Edot[i]
             rhs[i] = designed - d11[i] + d21[i] + (d12[i] + d22[i] + A2ar[i])
     embedded.tangent_projector_k(man, E, PE)
+    if variant == VARIANT_LITERAL and man != embedded.MAN_LISSAJOUS:  # S²: eq. 125, −Ê² = |E|²(I − EEᵀ/|E|²)
+        n2 = dot3(E, E)
+        for i in range(3):
+            for j in range(3):
+                PE[i, j] *= n2
     embedded.tangent_projector_k(man, q, Pq)
     matmul(PE, A1, W)
     matmul(W, Pq, M)
@@ -248,7 +264,8 @@ def _em_code(errmap: ErrorMap) -> int:
 
 
 def variant_code(variant: str) -> int:
-    """``exact`` → VARIANT_EXACT, ``printed`` → VARIANT_PRINTED; anything else is refused."""
+    """``exact`` → VARIANT_EXACT, ``printed`` → VARIANT_PRINTED, ``literal`` → VARIANT_LITERAL; anything else is
+    refused."""
     if variant not in VARIANTS:  # validated at the config boundary; kept as a guard for library callers
         raise ValueError(f"controller.variant = {variant!r}: expected one of {VARIANTS}")
     return VARIANTS.index(variant)
@@ -298,7 +315,7 @@ def agat_control(
     vr: np.ndarray,
     ar: np.ndarray,
 ) -> np.ndarray:
-    """Theorem 1's control u ∈ T_γM (``thm11``), variant ``exact`` or ``printed`` (module docstring).
+    """Theorem 1's control u ∈ T_γM (``thm11``), variant ``exact``, ``printed`` or ``literal`` (module docstring).
 
     Args: system state (q, v), reference state and acceleration (qr, vr, ar), all ``(..., m)``.
     Returns: u, shape ``(..., m)``; non-finite where the law is singular (the caller's cap ends such a run).
@@ -319,7 +336,7 @@ def closed_loop_lyapunov(gains: AgatGains, nav: LinearNavigation, E: np.ndarray,
 
 @dataclass(frozen=True)
 class Agat:
-    """Theorem 1's law (``thm11``, variant ``exact`` or ``printed``) on an embedded manifold, as a frozen callable:
+    """Theorem 1's law (``thm11``, variant ``exact``, ``printed`` or ``literal``) on an embedded manifold, as a frozen callable:
     ``law(q, v, qr, vr, ar)`` → u ∈ T_γM ``(..., m)``; ``law.lyapunov(q, v, qr, vr)`` → E_cl ``(...)``."""
 
     manifold: object  # a pipeline.geometry.Manifold

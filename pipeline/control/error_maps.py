@@ -15,10 +15,14 @@ Kernels. Each map is a set of per-state numba kernels writing into ``out`` (E: 3
 tensors: 3 × 3 × 3); inside kernels a map is named by an integer code,
 
     EM_S2 = 0  (corrected eq. ``126``, σ = +1)   EM_S2_MIRRORED = 1  (σ = −1)   EM_LISSAJOUS = 2  (eq. ``confige``)
+    EM_S2_PRINTED = 3  (eq. ``126`` and its tensors as printed)   EM_LISSAJOUS_PRINTED = 4  (``confige``, printed
+    ``onet``/``twot``)
 
 and ``E_k(em, q1, q2, out)``, ``d1E_k``, ``d2E_k``, ``d1d1E_k``, ``d2d1E_k``, ``d2d2E_k`` dispatch on it. The ``ErrorMap``
-objects hold broadcasting batch wrappers of them (and their code as ``kernel_code``). The misprinted formulas are
-test fixtures (tests/control/printed.py).
+objects hold broadcasting batch wrappers of them (and their code as ``kernel_code``). The printed maps (codes 3, 4)
+exist only for the literal reading of Theorem 1 (``agat_embedded``, variant ``literal``); ``printed_code_k(em)`` is
+the printed counterpart of a corrected map. tests/control/printed.py writes the printed formulas out again,
+independently, as test references.
 """
 from __future__ import annotations
 
@@ -34,6 +38,8 @@ Array = np.ndarray
 EM_S2 = 0
 EM_S2_MIRRORED = 1
 EM_LISSAJOUS = 2
+EM_S2_PRINTED = 3
+EM_LISSAJOUS_PRINTED = 4
 
 
 @dataclass(frozen=True)
@@ -129,6 +135,74 @@ def s2_d2d1E_k(sign, q1, q2, out):
             out[2, j, k] = -d
 
 
+
+
+# --------------------------------------------------------------------------------------------------------------------
+# S²: eq. ``126`` and the tensors after it, verbatim (the literal reading of Theorem 1; ERRATA.md S2-1, S2-2, S2-3).
+#     E = (s, 0, {−c}²)                                     (not on S²; E(q, q) = (0, 0, 1))
+#     d1E = (c q2ᵀ/sqrt(1 − c), 0, −q2ᵀ)ᵀ                    (sqrt(1 − c), not sqrt(1 − c²))
+#     d2E = (c q1ᵀ/s, 0, −q1ᵀ)ᵀ
+#     d1d1E = (q2 q2ᵀ/s³, 0, 0)ᵀ,  d2d2E = (q1 q1ᵀ/s³, 0, 0)ᵀ
+#     d2d1E = ((q1 q2ᵀ − c³ I + c I)/s³, 0, −I)ᵀ,  d1d2E = ((q2 q1ᵀ − c³ I + c I)/s³, 0, −I)ᵀ  (its (j, k) transpose)
+# In the index convention of this module the printed mixed tensors need no transposition (ERRATA.md S2-2).
+# --------------------------------------------------------------------------------------------------------------------
+
+@kernel
+def s2p_E_k(q1, q2, out):
+    """Printed eq. ``126``: (sqrt(1 − c²), 0, (−c)²)."""
+    c, s = _s2_cs(q1, q2)
+    out[0], out[1], out[2] = s, 0.0, c * c
+
+
+@kernel
+def s2p_d1E_k(q1, q2, out):
+    """Printed d1E: rows (c q2ᵀ/sqrt(1 − c), 0, −q2ᵀ)."""
+    c = dot3(q1, q2)
+    x = 1.0 - c
+    if x < 0.0:
+        x = 0.0
+    first = c / np.sqrt(x)
+    for j in range(3):
+        out[0, j] = first * q2[j]
+        out[1, j] = 0.0
+        out[2, j] = -q2[j]
+
+
+@kernel
+def s2p_d2E_k(q1, q2, out):
+    """Printed d2E: rows (c q1ᵀ/s, 0, −q1ᵀ)."""
+    c, s = _s2_cs(q1, q2)
+    first = c / s
+    for j in range(3):
+        out[0, j] = first * q1[j]
+        out[1, j] = 0.0
+        out[2, j] = -q1[j]
+
+
+@kernel
+def s2p_dd_same_k(qa, qb, out):
+    """Printed d1d1E = s2p_dd_same_k(q1, q2) (component 0: q2 q2ᵀ/s³), d2d2E = s2p_dd_same_k(q2, q1) (q1 q1ᵀ/s³)."""
+    c, s = _s2_cs(qa, qb)
+    s3 = s**3
+    for j in range(3):
+        for k in range(3):
+            out[0, j, k] = qb[j] * qb[k] / s3
+            out[1, j, k] = 0.0
+            out[2, j, k] = 0.0
+
+
+@kernel
+def s2p_d2d1E_k(q1, q2, out):
+    """Printed d2d1E: component 0 (q1 q2ᵀ − c³ I + c I)/s³ ([j, k] = q1_j q2_k + …), component 2 −I."""
+    c, s = _s2_cs(q1, q2)
+    s3 = s**3
+    cc = c - c**3
+    for j in range(3):
+        for k in range(3):
+            d = 1.0 if j == k else 0.0
+            out[0, j, k] = (q1[j] * q2[k] + cc * d) / s3
+            out[1, j, k] = 0.0
+            out[2, j, k] = -d
 
 
 # --------------------------------------------------------------------------------------------------------------------
@@ -283,6 +357,97 @@ def liss_d2d1E_k(q1, q2, out):
     _liss_second(E1, beta, da, db, dd, out)
 
 
+# --------------------------------------------------------------------------------------------------------------------
+# Lissajous curve L: ``confige`` with ``onet``/``twot`` verbatim (the literal reading of Theorem 1; ERRATA.md T1–T6).
+# The printed row-1 formulas are the paper's ∂E1/∂q_a and ∂²E1/∂q_a∂q_b; every other printed row is written in terms
+# of them (and of ∂β = −(E1/β) ∂E1), so the literal reading feeds the printed row 1 into the rows 2, 3 of
+# ``_liss_rows``/``_liss_second`` (whose formulas are printed correctly). ∂²β is not printed: the one formula that
+# follows from β² = 1 − E1² is used (as in the corrected map); α = 4E1² − 1 (undefined in print, ERRATA T5).
+#     ∂E1/∂qa = −E1 qaᵀ/(2|qa|²) − qbᵀ/(|qa||qb|)                                        (onet, both rows 1)
+#     ∂²E1/∂q1² = q1 q2ᵀ/(2|q1|³|q2|) − I E1/(2|q1|²) + E1 q1 q1ᵀ/(2|q1|⁴) − {∂E1/∂q1}ᵀ q1ᵀ/(2|q1|²)   (twot)
+#     ∂²E1/∂q2∂q1 = −I/(|q1||q2|) + q2 q2ᵀ/(2|q2|³|q1|) − {∂E1/∂q2}ᵀ q1ᵀ/(2|q1|²)                   (twot)
+# ("q1ᵀ/(2|q1|²) ∂E1/∂q2" read as the outer product with the q2 index first, the convention of this module);
+# d2d2E(q1, q2) = d1d1E(q2, q1) ("obtained similarly", T6).
+# --------------------------------------------------------------------------------------------------------------------
+
+@kernel
+def lissp_dE1_k(qa, qb, out):
+    """out = printed ∂E1/∂qa = −E1 qa/(2|qa|²) − qb/(|qa||qb|) (``onet`` row 1 as printed)."""
+    na, nb, E1, _ = liss_scalars_k(qa, qb)
+    nn = na * nb
+    f = E1 / (2.0 * na**2)
+    for j in range(3):
+        out[j] = -f * qa[j] - qb[j] / nn
+
+
+@kernel
+def _lissp_ddE1_same(qa, qb, out):
+    """Printed ∂²E1/∂qa² (``twot`` d1(d1E) row 1 with qa = q1, qb = q2), [j, k]."""
+    na, nb, E1, _ = liss_scalars_k(qa, qb)
+    d = np.empty(3)
+    lissp_dE1_k(qa, qb, d)
+    c1, c2, c3, c4 = 2.0 * na**3 * nb, E1 / (2.0 * na**2), E1 / (2.0 * na**4), 2.0 * na**2
+    for j in range(3):
+        for k in range(3):
+            dl = 1.0 if j == k else 0.0
+            out[j, k] = qa[j] * qb[k] / c1 - c2 * dl + c3 * (qa[j] * qa[k]) - d[j] * qa[k] / c4
+
+
+@kernel
+def _lissp_d2d1E1(q1, q2, out):
+    """Printed ∂²E1/∂q2∂q1 (``twot`` d2(d1E) row 1), [j, k] with j the q2 index."""
+    n1, n2, _, _ = liss_scalars_k(q1, q2)
+    d2 = np.empty(3)
+    lissp_dE1_k(q2, q1, d2)
+    c1, c2, c3 = n1 * n2, 2.0 * n2**3 * n1, 2.0 * n1**2
+    for j in range(3):
+        for k in range(3):
+            dl = 1.0 if j == k else 0.0
+            out[j, k] = -dl / c1 + q2[j] * q2[k] / c2 - d2[j] * q1[k] / c3
+
+
+@kernel
+def lissp_d1E_k(q1, q2, out):
+    """Printed d1E (``onet``)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    d = np.empty(3)
+    lissp_dE1_k(q1, q2, d)
+    _liss_rows(E1, beta, d, out)
+
+
+@kernel
+def lissp_d2E_k(q1, q2, out):
+    """Printed d2E (``onet``)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    d = np.empty(3)
+    lissp_dE1_k(q2, q1, d)
+    _liss_rows(E1, beta, d, out)
+
+
+@kernel
+def lissp_d1d1E_k(q1, q2, out):
+    """Printed d1(d1E) (``twot``); d2d2E is lissp_d1d1E_k(q2, q1)."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    d = np.empty(3)
+    dd = np.empty((3, 3))
+    lissp_dE1_k(q1, q2, d)
+    _lissp_ddE1_same(q1, q2, dd)
+    _liss_second(E1, beta, d, d, dd, out)
+
+
+@kernel
+def lissp_d2d1E_k(q1, q2, out):
+    """Printed d2(d1E) (``twot``), [i, j, k] with j the q2 index."""
+    _, _, E1, beta = liss_scalars_k(q1, q2)
+    da = np.empty(3)
+    db = np.empty(3)
+    dd = np.empty((3, 3))
+    lissp_dE1_k(q2, q1, da)
+    lissp_dE1_k(q1, q2, db)
+    _lissp_d2d1E1(q1, q2, dd)
+    _liss_second(E1, beta, da, db, dd, out)
+
+
 # ----------------------------------------------------------------------------------------------- dispatch --
 @kernel
 def _sign(em):
@@ -290,10 +455,21 @@ def _sign(em):
 
 
 @kernel
+def printed_code_k(em):
+    """The printed counterpart of map ``em`` (EM_S2, EM_S2_MIRRORED → EM_S2_PRINTED; EM_LISSAJOUS →
+    EM_LISSAJOUS_PRINTED; a printed code is its own counterpart)."""
+    if em == EM_LISSAJOUS or em == EM_LISSAJOUS_PRINTED:
+        return EM_LISSAJOUS_PRINTED
+    return EM_S2_PRINTED
+
+
+@kernel
 def E_k(em, q1, q2, out):
     """out = E(q1, q2) of the map with code ``em``."""
-    if em == EM_LISSAJOUS:
+    if em == EM_LISSAJOUS or em == EM_LISSAJOUS_PRINTED:
         liss_E_k(q1, q2, out)
+    elif em == EM_S2_PRINTED:
+        s2p_E_k(q1, q2, out)
     else:
         s2_E_k(_sign(em), q1, q2, out)
 
@@ -303,6 +479,10 @@ def d1E_k(em, q1, q2, out):
     """out[i, j] = ∂E_i/∂q1_j."""
     if em == EM_LISSAJOUS:
         liss_d1E_k(q1, q2, out)
+    elif em == EM_LISSAJOUS_PRINTED:
+        lissp_d1E_k(q1, q2, out)
+    elif em == EM_S2_PRINTED:
+        s2p_d1E_k(q1, q2, out)
     else:
         s2_d_k(_sign(em), q1, q2, out)
 
@@ -312,6 +492,10 @@ def d2E_k(em, q1, q2, out):
     """out[i, j] = ∂E_i/∂q2_j."""
     if em == EM_LISSAJOUS:
         liss_d2E_k(q1, q2, out)
+    elif em == EM_LISSAJOUS_PRINTED:
+        lissp_d2E_k(q1, q2, out)
+    elif em == EM_S2_PRINTED:
+        s2p_d2E_k(q1, q2, out)
     else:
         s2_d_k(_sign(em), q2, q1, out)
 
@@ -321,6 +505,10 @@ def d1d1E_k(em, q1, q2, out):
     """out[i, j, k] = ∂²E_i/∂q1_j∂q1_k."""
     if em == EM_LISSAJOUS:
         liss_d1d1E_k(q1, q2, out)
+    elif em == EM_LISSAJOUS_PRINTED:
+        lissp_d1d1E_k(q1, q2, out)
+    elif em == EM_S2_PRINTED:
+        s2p_dd_same_k(q1, q2, out)
     else:
         s2_dd_same_k(_sign(em), q1, q2, out)
 
@@ -330,6 +518,10 @@ def d2d2E_k(em, q1, q2, out):
     """out[i, j, k] = ∂²E_i/∂q2_j∂q2_k."""
     if em == EM_LISSAJOUS:
         liss_d1d1E_k(q2, q1, out)
+    elif em == EM_LISSAJOUS_PRINTED:
+        lissp_d1d1E_k(q2, q1, out)
+    elif em == EM_S2_PRINTED:
+        s2p_dd_same_k(q2, q1, out)
     else:
         s2_dd_same_k(_sign(em), q2, q1, out)
 
@@ -339,6 +531,10 @@ def d2d1E_k(em, q1, q2, out):
     """out[i, j, k] = ∂²E_i/∂q2_j∂q1_k."""
     if em == EM_LISSAJOUS:
         liss_d2d1E_k(q1, q2, out)
+    elif em == EM_LISSAJOUS_PRINTED:
+        lissp_d2d1E_k(q1, q2, out)
+    elif em == EM_S2_PRINTED:
+        s2p_d2d1E_k(q1, q2, out)
     else:
         s2_d2d1E_k(_sign(em), q1, q2, out)
 
@@ -401,6 +597,12 @@ S2_ERROR_MAP_MIRRORED = _error_map("s2_mirrored", EM_S2_MIRRORED)
 
 LISSAJOUS_ERROR_MAP = _error_map("lissajous", EM_LISSAJOUS)
 """Eq. ``confige`` (as printed: it is compatible) with the corrected tensors ``onet``/``twot``."""
+
+S2_ERROR_MAP_PRINTED = _error_map("s2_printed", EM_S2_PRINTED)
+"""Eq. ``126`` and its tensors verbatim (the printed E is not on S²; the tensors are not its derivatives)."""
+
+LISSAJOUS_ERROR_MAP_PRINTED = _error_map("lissajous_printed", EM_LISSAJOUS_PRINTED)
+"""Eq. ``confige`` with ``onet``/``twot`` verbatim (rows 1 misprinted, ERRATA.md T1, T3, T4)."""
 
 
 def liss_dE1(qa: Array, qb: Array) -> Array:

@@ -5,8 +5,8 @@ State x, length 6:  x = (γ, γ̇)  (``families.lissajous.split``); the referenc
 
 Parameter vector p, length 4 (build it with ``params``):
 
-    p[0]  law code: 0 = agat exact, 1 = agat printed (Theorem 1, ``thm11``; E = eq. ``confige``, ψ = x), 2 = free
-          (u = 0: geodesic motion on L, for the physics tests)
+    p[0]  law code: 0 = agat exact, 1 = agat printed, 2 = agat literal (Theorem 1, ``thm11``, the variant codes of
+          ``agat_embedded``; E = eq. ``confige``, ψ = x), 3 = free (u = 0: geodesic motion on L, for the physics tests)
     p[1]  K_p
     p[2]  F_diss (≤ 0)
     p[3]  reference code: 0 = psi1_of_sin_t (γ_r = ψ1(sin t)), 1 = psi1_of_t (γ_r = ψ1(t))
@@ -31,7 +31,8 @@ from .error_maps import EM_LISSAJOUS
 DIM = 6
 N_PARAMS = 4
 P_LAW, P_KP, P_FDISS, P_REF = 0, 1, 2, 3
-LAW_AGAT_EXACT, LAW_AGAT_PRINTED, LAW_FREE = 0, 1, 2
+LAW_AGAT_EXACT, LAW_AGAT_PRINTED, LAW_AGAT_LITERAL = agat.VARIANT_EXACT, agat.VARIANT_PRINTED, agat.VARIANT_LITERAL
+LAW_FREE = 3
 REF_PSI1_OF_SIN_T, REF_PSI1_OF_T = 0, 1
 REFERENCES = ("psi1_of_sin_t", "psi1_of_t")
 _E_X = np.array([1.0, 0.0, 0.0])
@@ -89,7 +90,7 @@ def field(t, x, p, dx, u):
     qr, vr, ar = r[0], r[1], r[2]
     reference_k(int(p[3]), t, qr, vr, ar)
     law = int(p[0])
-    if law == LAW_AGAT_EXACT or law == LAW_AGAT_PRINTED:
+    if law == LAW_AGAT_EXACT or law == LAW_AGAT_PRINTED or law == LAW_AGAT_LITERAL:
         agat.agat_u_k(law, p[1], p[2], MAN_LISSAJOUS, EM_LISSAJOUS, _E_X, q, v, qr, vr, ar, u)
     elif law == LAW_FREE:
         u[:] = 0.0

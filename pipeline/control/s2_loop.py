@@ -5,7 +5,8 @@ State x, length 12:  x = (γ, γ̇, γ_r, γ̇_r)   (``families.s2.split``).
 
 Parameter vector p, length 6 (build it with ``params``):
 
-    p[0]    law code: 0 = agat exact, 1 = agat printed (Theorem 1, ``thm11``), 2 = bullo_murray (Remark 4)
+    p[0]    law code: 0 = agat exact, 1 = agat printed, 2 = agat literal (Theorem 1, ``thm11``: the variant codes of
+            ``agat_embedded``), 3 = bullo_murray (Remark 4)
     p[1]    K_p
     p[2]    F_diss (≤ 0)
     p[3:6]  u_ref, the constant force driving the reference
@@ -32,7 +33,8 @@ from .error_maps import EM_S2
 DIM = 12
 N_PARAMS = 6
 P_LAW, P_KP, P_FDISS, P_UREF = 0, 1, 2, 3
-LAW_AGAT_EXACT, LAW_AGAT_PRINTED, LAW_BULLO_MURRAY = 0, 1, 2
+LAW_AGAT_EXACT, LAW_AGAT_PRINTED, LAW_AGAT_LITERAL = agat.VARIANT_EXACT, agat.VARIANT_PRINTED, agat.VARIANT_LITERAL
+LAW_BULLO_MURRAY = 3
 _E_Z = np.array([0.0, 0.0, 1.0])
 """∇ψ for ψ = z (``navigation.HEIGHT_Z``)."""
 
@@ -42,7 +44,7 @@ def law_code(law: str, variant: str = "exact") -> int:
     if law == "bullo_murray":
         return LAW_BULLO_MURRAY
     if law == "agat":
-        return agat.variant_code(variant)  # 0 exact, 1 printed (raises for anything else)
+        return agat.variant_code(variant)  # 0 exact, 1 printed, 2 literal (raises for anything else)
     raise ValueError(f"controller.law = {law!r}: expected 'agat' or 'bullo_murray'")
 
 
@@ -72,7 +74,7 @@ def field(t, x, p, dx, u):
     law = int(p[0])
     if law == LAW_BULLO_MURRAY:
         bullo_murray_s2.control_k(p[1], p[2], MAN_SPHERE, EM_S2, _E_Z, q, v, qr, vr, ar, u)
-    elif law == LAW_AGAT_EXACT or law == LAW_AGAT_PRINTED:
+    elif law == LAW_AGAT_EXACT or law == LAW_AGAT_PRINTED or law == LAW_AGAT_LITERAL:
         agat.agat_u_k(law, p[1], p[2], MAN_SPHERE, EM_S2, _E_Z, q, v, qr, vr, ar, u)
     else:
         u[:] = np.nan

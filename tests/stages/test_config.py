@@ -59,3 +59,21 @@ def test_bad_values_are_refused_naming_key_and_value(override, key):
         run_spec(compose_plain(["experiment=s2_run1", override]))
     assert err.value.key == key
     assert str(err.value).startswith(f"{key} = ")
+
+
+def test_variant_names_reach_the_kernels_as_their_law_codes():
+    """controller=agat_exact / agat_printed / agat_literal select variant exact / printed / literal, which the S² and L
+    loops receive as law codes 0 / 1 / 2 (bullo_murray on S²: 3); an unknown variant is refused listing all three."""
+    from pipeline.control import s2_loop
+    from pipeline.families import FAMILIES
+
+    for experiment in ("s2_run1", "lissajous_run1"):
+        for code, variant in enumerate(("exact", "printed", "literal")):
+            spec = run_spec(compose_plain([f"experiment={experiment}", f"controller=agat_{variant}"]))
+            assert spec.controller.variant == variant
+            assert FAMILIES[spec.family].params(spec)[0] == code
+    bm = run_spec(compose_plain(["experiment=s2_run1", "controller=bullo_murray"]))
+    assert FAMILIES["s2"].params(bm)[0] == s2_loop.LAW_BULLO_MURRAY == 3
+    with pytest.raises(ConfigError) as err:
+        run_spec(compose_plain(["experiment=s2_run1", "controller.variant=as_printed"]))
+    assert all(v in str(err.value) for v in ("exact", "printed", "literal"))
