@@ -106,3 +106,27 @@ def test_printed_reference_state_matches_analytic_reference(experiment):
     np.testing.assert_allclose((qp - qm) / (2 * s), v0, atol=1e-8)
     np.testing.assert_allclose((vp - vm) / (2 * s), a0, atol=1e-8)
     assert np.max(np.abs(liss.h(fam.reference(kind, t)[0]))) < 1e-14
+
+
+def test_flip_reading_is_the_y_flip_of_the_printed_state_and_lies_within_1e_4_of_L():
+    """lissajous_run1_flip, the likely intended run 1: of the three one-sign flips of the printed position (the numbers
+    of the paper's text, RUN1_Q0) the y-flip has the smallest |h| (h = the curve's implicit equations); the
+    experiment's q0 is that flip with the printed velocity, |h(q0)| < 1e-4 and its distance to L < 1e-4; ``project``
+    moves it < 1e-4 onto L and makes the velocity tangent there exactly as for lissajous_run1 (Dh v = 0,
+    v − v0 ⟂ T_qL)."""
+    flips = [RUN1_Q0 * np.where(np.arange(3) == i, -1.0, 1.0) for i in range(3)]
+    resid = [np.max(np.abs(liss.h(f))) for f in flips]
+    assert int(np.argmin(resid)) == 1  # the y coordinate
+    flip = flips[1]
+    assert resid[1] < 1e-4 and np.linalg.norm(liss.nearest_point(flip) - flip) < 1e-4
+    spec = _spec("lissajous_run1_flip")
+    np.testing.assert_array_equal(spec.experiment.sys_q0, flip)
+    np.testing.assert_array_equal(spec.experiment.sys_v0, RUN1_V0)
+    with pytest.warns(InitialStateWarning):
+        x0, notes = fam.initial_state(spec)
+    q, v = x0[:3], x0[3:]
+    assert np.max(np.abs(liss.h(q))) <= 1e-12 and np.linalg.norm(q - flip) < 1e-4
+    assert np.max(np.abs(liss.Dh(q) @ v)) <= 1e-12
+    tq = np.cross(*liss.Dh(q))
+    assert abs((v - RUN1_V0) @ tq) <= 1e-12 * np.linalg.norm(tq)
+    assert [n["key"] for n in notes] == ["experiment.system.q0", "experiment.system.v0"]
