@@ -109,16 +109,21 @@ def test_printed_reference_state_matches_analytic_reference(experiment):
 
 
 def test_flip_reading_is_the_y_flip_of_the_printed_state_and_lies_within_1e_4_of_L():
-    """lissajous_run1_flip, the likely intended run 1: of the three one-sign flips of the printed position (the numbers
-    of the paper's text, RUN1_Q0) the y-flip has the smallest |h| (h = the curve's implicit equations); the
-    experiment's q0 is that flip with the printed velocity, |h(q0)| < 1e-4 and its distance to L < 1e-4; ``project``
-    moves it < 1e-4 onto L and makes the velocity tangent there exactly as for lissajous_run1 (Dh v = 0,
-    v − v0 ⟂ T_qL)."""
+    """lissajous_run1_flip, the likely intended run 1, derived from the printed numbers (RUN1_Q0, RUN1_V0): each one-sign
+    flip of the printed position is as near L (|h| equal by the symmetries of h, < 1e-3; distance to L < 1e-4), and
+    the y-flip is the one where the printed velocity is nearly tangent to L (|cos| to T_qL > 0.97, the others < 0.6).
+    The experiment's q0 is that flip with the printed velocity; ``project`` moves it < 1e-4 onto L and makes the
+    velocity tangent there exactly as for lissajous_run1 (Dh v = 0, v − v0 ⟂ T_qL)."""
     flips = [RUN1_Q0 * np.where(np.arange(3) == i, -1.0, 1.0) for i in range(3)]
-    resid = [np.max(np.abs(liss.h(f))) for f in flips]
-    assert int(np.argmin(resid)) == 1  # the y coordinate
+    cosines = []
+    for f in flips:
+        assert np.max(np.abs(liss.h(f))) < 1e-3
+        p = liss.nearest_point(f)
+        assert np.linalg.norm(p - f) < 1e-4
+        tangent = np.cross(*liss.Dh(p))
+        cosines.append(abs(tangent @ RUN1_V0) / np.linalg.norm(tangent) / np.linalg.norm(RUN1_V0))
+    assert int(np.argmax(cosines)) == 1 and cosines[1] > 0.97 and max(cosines[0], cosines[2]) < 0.6
     flip = flips[1]
-    assert resid[1] < 1e-4 and np.linalg.norm(liss.nearest_point(flip) - flip) < 1e-4
     spec = _spec("lissajous_run1_flip")
     np.testing.assert_array_equal(spec.experiment.sys_q0, flip)
     np.testing.assert_array_equal(spec.experiment.sys_v0, RUN1_V0)
