@@ -11,7 +11,8 @@ Every family module implements the ``Family`` protocol in full (``tests/families
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
+from types import SimpleNamespace
 from typing import Any, Callable, Mapping, Protocol, runtime_checkable
 
 import numpy as np
@@ -77,6 +78,11 @@ class Run:
 
 TWIN_FACTOR = 100.0
 """The predictability twin of a run integrates it again at a TWIN_FACTOR times tighter rtol and atol."""
+TWIN_STEP_FACTOR, TWIN_MIN_STEPS = 50, 100_000
+"""The twin's step budget: TWIN_STEP_FACTOR × the run's accepted steps, at least TWIN_MIN_STEPS (DOP853 needs about
+TWIN_FACTOR^(1/8) ≈ 1.8 times the steps). Without it a twin that crawls into a singular point of the law at the tighter
+tolerance (lissajous_run1_flip under agat_printed: 3·10⁵ steps within 1e-3 s of the run's breakdown) never ends;
+a step-limited twin ends there and its error_twin is NaN beyond (the run is then reproducible only up to it)."""
 
 
 def twin_solver(solver):
@@ -100,7 +106,10 @@ def run(spec: RunSpec, progress: bool = False, twin: bool = True) -> Run:
     columns = family.observables(spec, result.t, result.x, u, result.drift)
     other = None
     if twin:
-        other = simulate(loop, x0, spec.horizon, spec.output_dt, twin_solver(spec.solver), spec.controller.u_max)
+        budget = max(TWIN_MIN_STEPS, TWIN_STEP_FACTOR * int(result.stats.get("steps", 0) or 0))
+        other = simulate(loop, x0, spec.horizon, spec.output_dt, SimpleNamespace(**asdict(twin_solver(spec.solver)),
+                                                                                  max_steps=budget),
+                         spec.controller.u_max)
         err = np.full(result.t.size, np.nan)
         k = min(other.t.size, result.t.size)
         err[:k] = loop.error(other.t[:k], other.x[:k])
