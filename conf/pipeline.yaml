@@ -3,12 +3,21 @@
 runs:
   s2_run1-agat_exact: {experiment: s2_run1, controller: agat_exact}
   s2_run1-agat_printed: {experiment: s2_run1, controller: agat_printed}
+  s2_run1-agat_literal: {experiment: s2_run1, controller: agat_literal}
+  s2_run1-bullo_murray: {experiment: s2_run1, controller: bullo_murray}
   s2_run2-agat_exact: {experiment: s2_run2, controller: agat_exact}
   s2_run2-agat_printed: {experiment: s2_run2, controller: agat_printed}
+  s2_run2-agat_literal: {experiment: s2_run2, controller: agat_literal}
+  s2_run2-bullo_murray: {experiment: s2_run2, controller: bullo_murray}
   lissajous_run1-agat_exact: {experiment: lissajous_run1, controller: agat_exact}
   lissajous_run1-agat_printed: {experiment: lissajous_run1, controller: agat_printed}
+  lissajous_run1-agat_literal: {experiment: lissajous_run1, controller: agat_literal}
+  lissajous_run1_flip-agat_exact: {experiment: lissajous_run1_flip, controller: agat_exact}
+  lissajous_run1_flip-agat_printed: {experiment: lissajous_run1_flip, controller: agat_printed}
+  lissajous_run1_flip-agat_literal: {experiment: lissajous_run1_flip, controller: agat_literal}
   lissajous_run2-agat_exact: {experiment: lissajous_run2, controller: agat_exact}
   lissajous_run2-agat_printed: {experiment: lissajous_run2, controller: agat_printed}
+  lissajous_run2-agat_literal: {experiment: lissajous_run2, controller: agat_literal}
   so3_ic1-agat_lie: {experiment: so3_ic1, controller: agat_lie}
   so3_ic1-bullo_murray: {experiment: so3_ic1, controller: bullo_murray}
   so3_ic2-agat_lie: {experiment: so3_ic2, controller: agat_lie}

@@ -2,8 +2,7 @@
 from __future__ import annotations
 
 from . import style
-
-LAW_LABELS = {"agat_lie": "proposed (thm2eqn)", "bullo_murray": "Bullo–Murray (132)"}
+from .labels import SO3_LABELS as LAW_LABELS
 
 
 def figures(run_id: str, meta: dict, traj) -> dict:

@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .labels import controller_label, run_label  # noqa: E402
+
 
 COLUMN_WIDTH_IN = 3.5  # IEEE single column
 REF_COLOR, SYS_COLOR, ALT_COLOR = "tab:blue", "tab:red", "tab:green"
@@ -123,7 +125,7 @@ def embedded_run_figures(run_id: str, meta: dict, traj, view_3d, name_3d: str, e
     return {
         "coordinates": coordinates_figure(t, ref, sys, meta["status"], meta["t_end"]),
         name_3d: view_3d(ref, sys, run_id),
-        "error_effort": error_effort_figure({run_id.split("-", 1)[1]: series(meta, traj)}, error_label=error_label),
+        "error_effort": error_effort_figure({run_label(run_id): series(meta, traj)}, error_label=error_label),
     }
 
 
@@ -133,5 +135,5 @@ def compare_by_experiment(runs: dict, error_label: str = "tracking error [rad]")
     by_exp: dict[str, dict] = {}
     for run_id, (meta, traj) in runs.items():
         exp, ctrl = run_id.split("-", 1)
-        by_exp.setdefault(exp, {})[ctrl] = series(meta, traj)
+        by_exp.setdefault(exp, {})[controller_label(ctrl)] = series(meta, traj)
     return {f"{exp}_compare": error_effort_figure(series, error_label=error_label) for exp, series in by_exp.items()}

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.run_metrics import METRIC_KEYS, reproducible, run_metrics
+from ..plots.labels import run_label
 from ..plots.tables import fmt, to_csv, to_latex, to_markdown
 from . import io
 from .results import PIPELINE, REPO, BadInput, fail, load_run, pipeline_runs
@@ -65,10 +66,14 @@ and the t_predictable column)."""
 
 
 def write_outputs(metrics: dict[str, dict], metrics_path: Path, tables_dir: Path) -> None:
-    header = ["run"] + [k for k in METRIC_KEYS if k != "config_hash"]
-    rows = [[run] + [rec[k] for k in header[1:]] for run, rec in metrics.items()]
-    marked = [[run] + [rec[k] if reproducible(rec, k) or rec[k] is None else f"{fmt(rec[k])}{NOT_REPRODUCIBLE}"
-                       for k in header[1:]] for run, rec in metrics.items()]
+    """metrics.json and the metrics table: one row per run, its controller's display label next to the run id."""
+    keys = [k for k in METRIC_KEYS if k != "config_hash"]
+    header = ["run", "controller"] + keys
+    label = {run: run_label(run, run.split("_", 1)[0]) for run in metrics}
+    rows = [[run, label[run]] + [rec[k] for k in keys] for run, rec in metrics.items()]
+    marked = [[run, label[run]] + [rec[k] if reproducible(rec, k) or rec[k] is None
+                                   else f"{fmt(rec[k])}{NOT_REPRODUCIBLE}" for k in keys]
+              for run, rec in metrics.items()]
     io.write_json(metrics_path, metrics)
     io.write_text(tables_dir / "metrics.csv", to_csv(header, rows))
     io.write_text(tables_dir / "metrics.md", to_markdown(header, marked))

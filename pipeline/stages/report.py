@@ -23,6 +23,7 @@ import pandas as pd
 
 from ..analysis.basin import wilson_interval
 from ..analysis.run_metrics import METRIC_KEYS, predictable_until, reproducible
+from ..plots.labels import controller_label
 from ..plots.tables import fmt, to_markdown
 from . import io
 from ..sim.batch import OUTCOMES
@@ -168,8 +169,14 @@ def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path)
 
 FIGURES = "../figures"
 S2_RUNS = ("s2_run1", "s2_run2")
-L_RUNS = ("lissajous_run1", "lissajous_run2")
-READINGS = ("agat_exact", "agat_printed")
+L_RUNS = ("lissajous_run1", "lissajous_run1_flip", "lissajous_run2")
+READINGS = ("agat_exact", "agat_printed", "agat_literal")
+READING_WORDS = {
+    "agat_exact": "thm11 corrected (IV-7…IV-10), the law the proof intends",
+    "agat_printed": "thm11's printed signs, no d1E a_N term, evaluated with the corrected error map and tensors",
+    "agat_literal": "thm11 and the example's error map and tensors, every formula as printed",
+}
+"""What each reading of Theorem 1 is (its label comes from ``plots.labels``)."""
 SO3_CASES = ("so3_ic1", "so3_ic2", "so3_ic1_alt0p2", "so3_ic2_alt0p2")
 EFFORT_KEYS = (("u_l2sq", "∫|u|² dt"), ("u_l1", "∫|u| dt"), ("u_peak", "peak |u|"), ("error_t20", "error at 20 s"))
 FOLD_DROP = 0.3
@@ -246,8 +253,7 @@ def _theorem1(title: str, runs: tuple, metrics: dict, obs: dict, mechanism, extr
             if reading == "agat_exact":
                 exact_ok.append(trend(rec) in ("settled", "converging"))
         if parts:
-            label = ("the corrected law (`agat_exact`)" if reading == "agat_exact"
-                     else "the printed law (`agat_printed`: thm11's signs, no d1E a_N term)")
+            label = f"\"{controller_label(reading)}\" (`{reading}`: {READING_WORDS[reading]})"
             sentences.append(f"Under {label}: " + "; ".join(parts) + ".")
     if not present:
         return f"**{title}** — no runs in metrics.json."
@@ -265,10 +271,37 @@ def claim_theorem1_s2(metrics: dict, obs: dict | None = None) -> str:
 
 
 def claim_theorem1_lissajous(metrics: dict, obs: dict | None = None) -> str:
-    """Theorem 1 on the Lissajous curve L: the paper's two runs under each reading; breakdowns checked for the fold."""
-    return _theorem1("Theorem 1 on L", L_RUNS, metrics, obs or {}, lissajous_mechanism,
+    """Theorem 1 on the Lissajous curve L: the paper's two runs (run 1 in its two readings on L) under each reading of
+    the law; breakdowns checked for the fold; then which reading of run 1's initial state is which."""
+    obs = obs or {}
+    return _theorem1("Theorem 1 on L", L_RUNS, metrics, obs, lissajous_mechanism,
                      "E depends on γ only through the angle θ between γ and γ_r, so wherever moving γ along L does not "
-                     "change θ the 1×1 system of thm11 is singular (the trajectory column `gain`).")
+                     "change θ the 1×1 system of thm11 is singular (the trajectory column `gain`). "
+                     + lissajous_run1_readings(metrics, obs))
+
+
+RUN1_PRINTED_STATE = "(−0.82, 0.9386, 0.9672 | −1.197, 1.1346, 2.0798)"
+
+
+def lissajous_run1_readings(metrics: dict, obs: dict) -> str:
+    """Run 1's initial state in its three readings — printed (refused), projected (`lissajous_run1`), likely intended
+    (`lissajous_run1_flip`) — with how far each was moved onto L (from meta.json) and the outcome under each law."""
+    def moved(base: str) -> str:
+        d = next((o.get("q0_moved") for r, o in obs.items() if r.startswith(f"{base}-") and o.get("q0_moved")), None)
+        return f", moved {fmt(d)} onto L" if d is not None else ""
+
+    def outcomes(base: str) -> str:
+        got = [f"`{law}` {run_phrase(metrics[f'{base}-{law}'], (obs.get(f'{base}-{law}') or {}).get('u_max'))}"
+               for law in READINGS if f"{base}-{law}" in metrics]
+        return f" ({'; '.join(got)})" if got else ""
+
+    return (f"Run 1's initial state has three readings. The printed one, {RUN1_PRINTED_STATE}, is not on L "
+            f"(|h| ≈ 3): it is not a state of the system, and `initial_state_policy=strict` refuses it. The projected one "
+            f"(`lissajous_run1`, the default policy `project`: the nearest point of L{moved('lissajous_run1')} and the "
+            f"tangential part of the printed velocity) is a different experiment from the paper's"
+            f"{outcomes('lissajous_run1')}. The likely intended one (`lissajous_run1_flip`: the sign of y flipped, "
+            f"which lands within 8e-5 of L{moved('lissajous_run1_flip')}, the velocity made tangent the same way; "
+            f"ERRATA Lissajous S2, S3){outcomes('lissajous_run1_flip')}.")
 
 
 PAPER_LAWS = {"s2": ("agat_exact", "agat_printed"), "lissajous": ("agat_exact", "agat_printed"), "so3": ("agat_lie",)}
@@ -398,14 +431,29 @@ def claim_effort(metrics: dict) -> str:
             f"same gains, 20 s: " + "; ".join(sentences) + f". The paper's figures fig9/fig10 are missing; figures: {figs}.")
 
 
+def remark4_paper_runs(metrics: dict) -> str:
+    """The paper's two S² runs under the existing law beside Theorem 1's readings (same states, gains, horizon)."""
+    per_run = []
+    for base in S2_RUNS:
+        if f"{base}-bullo_murray" not in metrics:
+            continue
+        others = "; ".join(f"`{law}` {run_phrase(metrics[f'{base}-{law}'])}" for law in READINGS
+                           if f"{base}-{law}" in metrics)
+        per_run.append(f"{base}: `bullo_murray` {run_phrase(metrics[f'{base}-bullo_murray'])} "
+                       f"({_run_fig(f'{base}-bullo_murray')})" + (f", against {others}" if others else ""))
+    if not per_run:
+        return ""
+    return ("On the paper's two S² states, with the paper's gains: " + "; ".join(per_run)
+            + f" ({', '.join(_fig(f'{FIGURES}/{b}_compare.png', f'figure {b}_compare') for b in S2_RUNS)}).")
+
+
 def claim_remark4(metrics: dict, summaries: dict) -> str:
     """Remark 4: the existing (Bullo–Murray PD+FF) law on S² against Theorem 1's law, from the S² basin summary."""
     s2 = next((s for s in summaries.values() if s.get("family") == "s2"), None)
-    bm_runs = [f"{b}-bullo_murray" for b in S2_RUNS if f"{b}-bullo_murray" in metrics]
-    runs_txt = "; ".join(f"{r} {run_phrase(metrics[r])}" for r in bm_runs)
+    runs_txt = remark4_paper_runs(metrics)
     if not s2 or "bullo_murray" not in (s2.get("laws") or {}):
         return ("**Remark 4 (the existing law on S²)** — no S² basin study with `bullo_murray`."
-                + (f" Paper's states: {runs_txt}." if runs_txt else ""))
+                + (f" {runs_txt}" if runs_txt else ""))
     laws = s2["laws"]
     kb = basin_counts(laws["bullo_murray"])
     lo_b, _ = laws["bullo_murray"]["fractions"]["converged"]["wilson95"]
@@ -424,7 +472,7 @@ def claim_remark4(metrics: dict, summaries: dict) -> str:
             f"applied to the PD+FF error dynamics. With Ψ = ψ∘E and the paper's gains, `bullo_murray` converges from "
             f"{kb['converged']}/{kb['n']} sampled S² states (95 % Wilson [{fmt(lo_b)}, 1]), against " + cmp_
             + f" ({_sweep_fig(s2.get('name'))}; {_sweep_fig(s2.get('name'), 'grid_bullo_murray')})." + grid_txt
-            + (f" Paper's states: {runs_txt}." if runs_txt else ""))
+            + (f" {runs_txt}" if runs_txt else ""))
 
 
 def claims_section(metrics: dict, summaries: dict, obs: dict | None = None) -> list[str]:
@@ -445,6 +493,9 @@ def run_observations(run_id: str, meta: dict, traj) -> dict:
     """A few numbers of one run folder for the claims: u_max, the error at the last grid point and, where the family
     records it, the law's gain at the start, ten grid points before the end and at the end."""
     o = {"u_max": (meta.get("config") or {}).get("controller", {}).get("u_max")}
+    for c in meta.get("initial_state_corrections") or []:
+        if c.get("key") == "experiment.system.q0" and c.get("given") is not None and c.get("used") is not None:
+            o["q0_moved"] = math.dist(c["given"], c["used"])  # how far the policy moved the printed position
     if traj is None or len(traj) == 0:
         return o
     o["error_end"] = float(traj["error"].iloc[-1]) if "error" in traj else None
