@@ -36,6 +36,7 @@ stages:
       - pipeline/stages/metrics.py
       - pipeline/analysis/run_metrics.py
       - pipeline/plots/tables.py
+      - pipeline/plots/labels.py
       - conf/pipeline.yaml
       - results/runs
     metrics:
@@ -107,6 +108,7 @@ stages:
     cmd: python -m pipeline.stages.report
     deps:
       - pipeline/stages/report.py
+      - pipeline/plots/labels.py
       - results/metrics.json
       - results/tables
       - figures
