@@ -259,7 +259,9 @@ def _theorem1(title: str, runs: tuple, metrics: dict, obs: dict, mechanism, extr
         return f"**{title}** — no runs in metrics.json."
     n_ok = sum(exact_ok)
     head = ("holds for the paper's runs" if exact_ok and all(exact_ok)
-            else f"fails: the corrected law tracks in {n_ok} of {len(exact_ok)} of the paper's runs")
+            else f"fails: the corrected law tracks in {n_ok} of {len(exact_ok)} of the paper's runs"
+            + (" (run 1 counted in both readings of its initial state)" if any(
+                f"{b}-agat_exact" in metrics for b in runs if b.endswith("_flip")) else ""))
     return f"**{title} — {head}.** " + " ".join(sentences) + (f" {extra}" if extra else "")
 
 
