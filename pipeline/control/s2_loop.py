@@ -13,7 +13,8 @@ Parameter vector p, length 6 (build it with ``params``):
 
 Closed loop (eq. ``130`` for system and dummy pendulum):
 
-    γ̈ = −|γ̇|² γ + u,        u from the law (E = corrected eq. ``126``, ψ = z, ``sphere`` closed forms),
+    γ̈ = −|γ̇|² γ + u,        u from the law (E = corrected eq. ``126`` — the literal variant swaps in the printed map
+                              inside the law —, ψ = z, ``sphere`` closed forms),
     γ̈_r = −|γ̇_r|² γ_r + P_{γ_r} u_ref.
 
 A singular law (γ = γ_r for agat, γ = −γ_r for bullo_murray) writes u = (inf, inf, inf); an unknown law code writes
