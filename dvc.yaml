@@ -40,6 +40,7 @@ stages:
       - pipeline/stages/metrics.py
       - pipeline/analysis/run_metrics.py
       - pipeline/plots/tables.py
+      - pipeline/plots/labels.py
       - results/runs
     params:
       - conf/pipeline.yaml:
@@ -116,6 +117,7 @@ stages:
     cmd: python -m pipeline.stages.report
     deps:
       - pipeline/stages/report.py
+      - pipeline/plots/labels.py
       - results/metrics.json
       - results/tables
       - figures

@@ -39,6 +39,8 @@ class SolverSpec:
     atol: float
     reproject_every: float
     max_step: float = 0.05
+    max_steps: int = 0
+    """A budget of accepted steps (0: none); set in code only (the predictability twin, ``families.run``)."""
 
 
 @dataclass(frozen=True)

@@ -19,5 +19,5 @@ controller:
   kp: 1.0                 # not given in the paper for SO(3); P carries the gain
   f_diss: [-3.5, -3.5, -3.7]
   p: [4.0, 4.5, 4.2]
-horizon: 20.0
+horizon: 60.0
 output_dt: 0.001

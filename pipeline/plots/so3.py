@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import panels, style
+from .labels import SO3_LABELS as LAW_LABELS
 
-LAW_LABELS = {"agat_lie": "proposed (thm2eqn)", "bullo_murray": "Bullo–Murray (132)"}
 PANEL_LABELS = {"agat_lie": "proposed", "bullo_murray": "B–M (132)"}  # the paper-sized panels' legends
 
 PAPER_WINDOW = 20.0

@@ -61,8 +61,9 @@ def test_an_experiment_file_is_a_param_of_exactly_its_runs():
     stages = _stages()
     users = {name for name, (params, deps) in stages.items()
              if "conf/experiment/s2_run1.yaml" in params or "conf/experiment" in deps}
-    assert {u for u in users if u.startswith("simulate@")} == {"simulate@s2_run1-agat_exact",
-                                                               "simulate@s2_run1-agat_printed"}
+    runs = yaml.safe_load((ROOT / "conf" / "pipeline.yaml").read_text())["runs"]
+    assert {u for u in users if u.startswith("simulate@")} == {f"simulate@{k}" for k, v in runs.items()
+                                                               if v["experiment"] == "s2_run1"}
     assert {u for u in users if not u.startswith("simulate@")} == {f"sweep@{s}" for s in
                                                                    ("s2_basin", "so3_basin", "lissajous_basin")}
 
@@ -79,6 +80,20 @@ def test_alt_inertia_experiments_equal_their_base_apart_from_inertia_and_name():
         for d in (base, alt):
             d.pop("inertia"), d["experiment"].pop("name"), d.pop("run_id")
         assert alt == base
+
+
+def test_flip_reading_equals_lissajous_run1_apart_from_q0_and_name():
+    """lissajous_run1_flip.yaml is self-contained but must stay lissajous_run1 with the y sign of q0 flipped."""
+    from tests.conftest import compose_plain
+
+    base = compose_plain(["experiment=lissajous_run1", "controller=agat_exact"])
+    flip = compose_plain(["experiment=lissajous_run1_flip", "controller=agat_exact"])
+    q, qf = base["experiment"]["system"].pop("q0"), flip["experiment"]["system"].pop("q0")
+    assert qf == [q[0], -q[1], q[2]]
+    assert flip["experiment"].pop("name") == "lissajous_run1_flip"
+    base["experiment"].pop("name")
+    base.pop("run_id"), flip.pop("run_id")
+    assert flip == base
 
 
 @pytest.mark.skipif(shutil.which("git") is None, reason="git not available")
