@@ -46,13 +46,13 @@ FOLD_GAIN = 1e-2
 """A breakdown is a fold of d1E when the law gain |t_Eᵀ d1E t_γ| at breakdown is below this (the cap u_max = 1e4
 is then reached with |t_Eᵀ b| ≤ 1e2)."""
 FOLD_RATIO = 0.5
-"""... or when the gain fell into the breakdown: its value there is its minimum over the run and at most FOLD_RATIO
+"""A breakdown is ``gain_falling`` (towards the fold, not at it) when the gain fell into the breakdown: its value there is its minimum over the run and at most FOLD_RATIO
 times its initial value (|u| = |t_Eᵀ b|/g, and b grows with |γ̇|², which the law drives up as g falls: the cap is
 reached before g is small)."""
 BETA_TOL = 5e-2
 """A breakdown (not a fold by FOLD_GAIN) is at the set where E is not differentiable when β = sin θ there is below
 this."""
-MECHANISMS = ("fold", "nondifferentiable", "cap")
+MECHANISMS = ("fold", "gain_falling", "nondifferentiable", "cap")
 
 
 def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, gain_min: np.ndarray, gain_start: np.ndarray,
@@ -64,7 +64,8 @@ def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, gain_min: np.
     ``fold``: g < fold_gain — d1E restricted to L folds, the law's 1×1 system loses its coefficient;
     ``nondifferentiable``: else β < beta_tol or g not finite — γ nearly ∥ γ_r, where E of eq. ``confige`` is not
     differentiable and b (E's second derivatives, ∝ 1/β³) blows up;
-    ``fold``: else g = gain_min (to 1e-9 relative) and g ≤ fold_ratio · gain_start — the gain fell into the breakdown;
+    ``gain_falling``: else g = gain_min (to 1e-9 relative) and g ≤ fold_ratio · gain_start — the gain fell into the
+    breakdown but the cap was reached before it was small (a thresholded reading, kept apart from ``fold``);
     ``cap``: otherwise (|u| reached the cap with the gain neither small nor falling).
 
     Rows that did not break down get ``""``. Every argument ``(N,)`` → ``(N,)`` object array of str."""
@@ -74,7 +75,7 @@ def breakdown_mechanism(outcome: np.ndarray, gain_end: np.ndarray, gain_min: np.
         falling = (g <= gm * (1 + 1e-9)) & (g <= fold_ratio * g0)
         mech = np.where(g < fold_gain, "fold",
                         np.where(~np.isfinite(g) | ~(b >= beta_tol), "nondifferentiable",
-                                 np.where(falling, "fold", "cap")))
+                                 np.where(falling, "gain_falling", "cap")))
     return np.where(outcome == "breakdown", mech, "").astype(object)
 
 

@@ -85,7 +85,7 @@ def grid_figure(rows: list[dict], law: str):
     return fig
 
 
-MECHANISM_MARKERS = {"fold": "x", "nondifferentiable": "s", "cap": "^"}
+MECHANISM_MARKERS = {"fold": "x", "gain_falling": "v", "nondifferentiable": "s", "cap": "^"}
 FOLD_GRID = 20000
 """Points of ψ1 on which the fold points of d1E (zeros of the law gain for the reference at t = 0) are searched."""
 
@@ -105,8 +105,8 @@ def fold_points(qr0: np.ndarray, fold_gain: float = 1e-3) -> tuple[np.ndarray, n
 def breakdown_location_figure(table: pd.DataFrame):
     """Where on L the starts break down (Lissajous basin study). Top: the law gain |t_Eᵀ d1E t_γ| along L for the
     reference at t = 0 (log scale); below, one panel per law: each sampled start at its arc-length coordinate on L
-    (x) and signed initial tangent speed (y), colored by outcome, breakdowns marked by mechanism (x fold of d1E, ▲ cap,
-    ■ E not differentiable). Dashed verticals: the fold points of d1E for γ_r(0) (zeros of the top curve)."""
+    (x) and signed initial tangent speed (y), colored by outcome, breakdowns marked by mechanism (x fold of d1E,
+    ▼ gain falling, ▲ cap, ■ E not differentiable). Dashed verticals: the fold points of d1E for γ_r(0) (zeros of the top curve)."""
     laws = list(dict.fromkeys(table["law"]))
     qr0 = table[["gamma_ref0_x", "gamma_ref0_y", "gamma_ref0_z"]].to_numpy()[0]
     folds, s_grid, g = fold_points(qr0)

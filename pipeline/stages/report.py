@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..analysis.basin import wilson_interval
+from ..analysis.basin import BETA_TOL, FOLD_GAIN, FOLD_RATIO, wilson_interval
 from ..analysis.run_metrics import METRIC_KEYS, predictable_until, reproducible
 from ..plots.labels import controller_label
 from ..plots.tables import fmt, to_markdown
@@ -159,9 +159,11 @@ def basin_section(name: str, summary: dict, figures_dir: Path, report_dir: Path)
     mech = {law: rec["breakdown_mechanisms"] for law, rec in (summary.get("laws") or {}).items()
             if rec.get("breakdown_mechanisms")}
     if mech:  # a family with a law gain (L): why the breakdowns broke down (analysis.basin.breakdown_mechanism)
-        lines += ["Breakdown mechanism, from the law gain |t_Eᵀ d1E t_γ| and β = sin θ at breakdown (`fold`: gain "
-                  "below FOLD_GAIN, the fold of d1E; `nondifferentiable`: β below BETA_TOL, γ nearly ∥ γ_r where E is "
-                  "not differentiable; `cap`: neither): "
+        lines += [f"Breakdown mechanism, from the law gain |t_Eᵀ d1E t_γ| and β = sin θ at breakdown (`fold`: gain "
+                  f"below {FOLD_GAIN:g}, at the fold of d1E; `gain_falling`: the gain at its minimum over the run and "
+                  f"at most {FOLD_RATIO:g}× its start — heading for the fold, the cap reached first; "
+                  f"`nondifferentiable`: β below {BETA_TOL:g}, γ nearly ∥ γ_r where E is not differentiable; `cap`: "
+                  "none of these): "
                   + "; ".join(f"{law}: " + ", ".join(f"{k} {v}" for k, v in m.items()) for law, m in mech.items())
                   + ".", ""]
     if figures_dir.exists():

@@ -62,7 +62,8 @@ def test_mechanism_counts_reach_the_summary_and_the_report(tmp_path):
                           "mechanism": ["fold", "fold", "cap", ""], "peak_u": [1e4, 1e4, 1e4, 3.0],
                           "t_breakdown": [0.1, 0.2, 0.3, float("nan")], "step_limited": False})
     per_law, _ = study_summary(table)
-    assert per_law["agat_exact"]["breakdown_mechanisms"] == {"fold": 2, "nondifferentiable": 0, "cap": 1}
+    assert per_law["agat_exact"]["breakdown_mechanisms"] == {"fold": 2, "gain_falling": 0, "nondifferentiable": 0,
+                                                              "cap": 1}
     assert set(per_law["agat_exact"]["breakdown_mechanisms"]) == set(MECHANISMS)
     text = "\n".join(basin_section("lissajous_basin", {"n": 4, "laws": per_law}, tmp_path / "none", tmp_path))
-    assert "agat_exact: fold 2, nondifferentiable 0, cap 1" in text
+    assert "agat_exact: fold 2, gain_falling 0, nondifferentiable 0, cap 1" in text

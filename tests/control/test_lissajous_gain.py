@@ -90,7 +90,8 @@ def test_batch_records_the_gain_and_the_mechanism_follows_it(make_spec):
     nondiff = brk & (g_end >= FOLD_GAIN) & (b_end < BETA_TOL)
     falling = (g_end <= g_min * (1 + 1e-9)) & (g_end <= FOLD_RATIO * g0)
     np.testing.assert_array_equal(mech == "nondifferentiable", nondiff)
-    np.testing.assert_array_equal(mech == "fold", brk & ((g_end < FOLD_GAIN) | (~nondiff & falling)))
+    np.testing.assert_array_equal(mech == "fold", brk & (g_end < FOLD_GAIN))
+    np.testing.assert_array_equal(mech == "gain_falling", brk & (g_end >= FOLD_GAIN) & ~nondiff & falling)
     for i in np.flatnonzero(out["status"] == 0)[:3]:
         res = simulate(fam.build(spec), x0[i], 3.0, 0.01, sol, 1e4)
         q, (qr, _, _) = res.x[-1, 0:3], fam.reference(spec.experiment.reference, res.t[-1])
