@@ -1,5 +1,6 @@
 # The composed config of the sweep stage (python -m pipeline.sweep sweep=<name>): pick a study from conf/sweep/.
 defaults:
+  - base_study          # the schema: pipeline/stages/config.py:StudyConfig
   - _self_
   - sweep: s2_basin
   - override hydra/job_logging: stdout

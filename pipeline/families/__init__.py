@@ -113,7 +113,7 @@ def twin_error(loop: CompiledLoop, result: SimResult, other: SimResult) -> np.nd
     return err
 
 
-def run(spec: RunSpec, progress: bool = False, twin: bool = True) -> Run:
+def run(spec: RunSpec, twin: bool = True) -> Run:
     """Simulate ``spec`` in memory: initial state under its policy, closed loop, integration, observables; with
     ``twin`` also the predictability twin (``twin_solver``), whose tracking error on the same grid is the column
     ``error_twin`` (NaN where the twin has ended): where the two errors part, the run is no longer reproducible."""
@@ -122,8 +122,7 @@ def run(spec: RunSpec, progress: bool = False, twin: bool = True) -> Run:
         warnings.simplefilter("always")
         x0, corrections = family.initial_state(spec)
     loop = family.build(spec)
-    result = simulate(loop, x0, spec.horizon, spec.output_dt, spec.solver, spec.controller.u_max,
-                      progress=progress, label=spec.run_id)
+    result = simulate(loop, x0, spec.horizon, spec.output_dt, spec.solver, spec.controller.u_max)
     u = np.asarray(loop.control(result.t, result.x))
     columns = family.observables(spec, result.t, result.x, u, result.drift)
     other = None

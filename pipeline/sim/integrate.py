@@ -7,7 +7,6 @@ chunks, the right-hand side a Python wrapper of the same field kernel.
 """
 from __future__ import annotations
 
-import sys
 import time
 from dataclasses import dataclass, field as dc_field
 
@@ -127,7 +126,7 @@ def _reason(code: int, u_max: float, t_end: float, max_steps: int) -> str:
 
 
 def simulate(loop: CompiledLoop, x0: np.ndarray, horizon: float, output_dt: float, solver: SolverSpec,
-             u_max: float, progress: bool = False, label: str = "") -> SimResult:
+             u_max: float) -> SimResult:
     """Integrate ``loop`` from x0 over [0, horizon]; states on the output grid . ``solver``: method, rtol, atol, max_step (and reproject_every for the chunked methods; max_steps
     optional, 0/None = none). DOP853/RK45/RK23 run compiled; Radau/BDF/LSODA through scipy's solve_ivp in chunks of
     ``solver.reproject_every`` seconds with a projection between chunks (rhs = a Python wrapper of the field kernel).
@@ -155,9 +154,6 @@ def simulate(loop: CompiledLoop, x0: np.ndarray, horizon: float, output_dt: floa
     else:
         res = _chunked(loop, x0, grid, solver, u_max)
     res.stats["wall_s"] = round(time.perf_counter() - started, 3)
-    if progress:
-        print(f"[{label}] {res.status} at t = {res.t_end:.6g} / {horizon:g} s ({res.stats['wall_s']:.3f} s wall)",
-              file=sys.stderr)
     return res
 
 

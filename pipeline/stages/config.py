@@ -11,7 +11,7 @@ import dataclasses
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, List, Mapping, Optional
+from typing import Any, Dict, List, Mapping, Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
@@ -41,17 +41,38 @@ class ControllerConfig:
     law: str = "agat"  # agat | agat_lie | bullo_murray
     variant: str = "exact"  # exact | printed (law agat)
     kp: float = MISSING
-    f_diss: Any = MISSING  # a number (S², L) or a list (diagonal, SO(3))
+    f_diss: Any = MISSING
+    """A number (S², L) or a list (the diagonal, SO(3)). ``Union[float, List[float]]`` is a union with a container,
+    which OmegaConf 2.3 cannot type (container unions arrive in 2.4): ``controller_spec`` checks it instead."""
     u_max: float = 1e6
     p: Optional[List[float]] = None  # diagonal of P in ψ(E) = tr(P(I − E)) (SO(3))
 
 
 @dataclass
+class ExperimentConfig:
+    """``conf/experiment/<name>.yaml``: which family (``manifold``) and its reference and system. What ``reference``
+    and ``system`` hold depends on the family (initial states on S² or L, R0 and momenta on SO(3), …): each
+    family's ``parse_experiment`` checks their keys and values (unknown keys included)."""
+    name: str = MISSING
+    manifold: str = MISSING
+    reference: Dict[str, Any] = field(default_factory=dict)
+    system: Dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class InertiaConfig:
+    """``conf/inertia/<name>.yaml``: the rigid body's inertia matrix (SO(3); symmetric positive definite, checked by
+    ``families.so3.parse_inertia``)."""
+    name: str = MISSING
+    matrix: List[List[float]] = MISSING
+
+
+@dataclass
 class RunConfig:
-    experiment: Any = MISSING
+    experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     solver: SolverConfig = field(default_factory=SolverConfig)
-    inertia: Any = None
+    inertia: Optional[InertiaConfig] = None
     horizon: float = 20.0
     output_dt: float = 0.001
     initial_state_policy: str = "project"
@@ -62,7 +83,8 @@ class RunConfig:
 
 def schema_errors(plain: Mapping, schema: type = RunConfig, prefix: str = "") -> None:
     """Refuse keys the schema does not know (``+foo=1``, ``+controller.Kp=2``): Hydra lets ``+key=value`` add keys
-    even to a struct config. Fields typed ``Any`` (experiment, inertia) are checked by their family's parser."""
+    even to a struct config. Fields typed ``Any`` or ``Dict[str, Any]`` (f_diss, experiment.reference/system) are
+    checked by the boundary below and their family's parser."""
     fields = {f.name: f for f in dataclasses.fields(schema)}
     known_keys(prefix, plain, tuple(fields))
     for key, f in fields.items():
@@ -122,8 +144,48 @@ def inside(key: str, path: Any, root: Path) -> Path:
     return resolved
 
 
+@dataclass
+class SweepGridConfig:
+    """``sweep.grid``: a (K_p, F_diss) grid of ``n`` states per cell for ``laws``."""
+    laws: List[str] = MISSING
+    kp: List[float] = MISSING
+    f_diss: List[float] = MISSING
+    n: int = MISSING
+
+
+@dataclass
+class SweepConfig:
+    """``conf/sweep/<name>.yaml``: a basin study (the meaning of each key: ``spec.SweepSpec`` and the study files)."""
+    name: str = MISSING
+    experiment: str = MISSING
+    laws: List[str] = MISSING
+    n: int = MISSING
+    seed: int = MISSING
+    velocity_std: float = MISSING
+    horizon: float = MISSING
+    tol: float = MISSING
+    method: str = "dop853"
+    rtol: float = MISSING
+    atol: float = MISSING
+    u_max: Optional[float] = None
+    max_steps: Optional[int] = None
+    chunk: int = 20000
+    shard: int = 0
+    shards: int = 1
+    grid: Optional[SweepGridConfig] = None
+
+
+@dataclass
+class StudyConfig:
+    """The composed config of the sweep stage (``conf/study.yaml``)."""
+    sweep: SweepConfig = field(default_factory=SweepConfig)
+    results_dir: str = "results"
+    progress: bool = True
+
+
 def register_schema() -> None:
     ConfigStore.instance().store(name="base_config", node=RunConfig)
+    ConfigStore.instance().store(name="base_study", node=StudyConfig)
 
 
 register_schema()
@@ -192,7 +254,7 @@ def run_spec(cfg: Any) -> RunSpec:
     plain = to_plain(cfg)
     schema_errors(plain)
     exp = plain.get("experiment")
-    if not isinstance(exp, Mapping):
+    if not isinstance(exp, Mapping) or exp.get("manifold") in (None, MISSING):
         raise ConfigError("experiment", exp, "no experiment selected", "pass experiment=<name>, see conf/experiment/")
     family = choice("experiment.manifold", exp.get("manifold"), tuple(FAMILIES))
     run_id = name("run_id", plain.get("run_id"))

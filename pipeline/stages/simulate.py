@@ -44,7 +44,10 @@ def run(cfg_plain: dict, out_dir: Path, progress: bool = False, volatile: dict |
     time goes into ``volatile`` (the untracked sidecar, ``cli.stage_task``), not into meta.json."""
     spec = run_spec(cfg_plain)
     (out_dir / "meta.json").unlink(missing_ok=True)  # meta.json marks a finished run: never leave a stale one
-    sim = families.run(spec, progress=progress)
+    if progress:
+        log.info("%s: integrating to %g s with %s, then its predictability twin", spec.run_id, spec.horizon,
+                 spec.solver.method)
+    sim = families.run(spec)
     for message in sim.warnings:
         log.warning("warning: %s", message)
     result = sim.result

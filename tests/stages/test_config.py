@@ -77,3 +77,17 @@ def test_variant_names_reach_the_kernels_as_their_law_codes():
     with pytest.raises(ConfigError) as err:
         run_spec(compose_plain(["experiment=s2_run1", "controller.variant=as_printed"]))
     assert all(v in str(err.value) for v in ("exact", "printed", "literal"))
+
+
+def test_the_study_schema_has_exactly_the_keys_of_the_sweep_spec():
+    """conf/study.yaml's schema (StudyConfig) and the typed spec it becomes (spec.SweepSpec) name the same keys, so a
+    key the schema accepts is one the boundary reads, and no spec field lacks a schema type."""
+    import dataclasses
+
+    from pipeline.spec import SweepGridSpec, SweepSpec
+    from pipeline.stages.config import SweepConfig, SweepGridConfig
+
+    names = lambda cls: {f.name for f in dataclasses.fields(cls)}
+    assert names(SweepConfig) == names(SweepSpec)
+    assert names(SweepGridConfig) == names(SweepGridSpec)
+
