@@ -469,7 +469,7 @@ def claim_remark4(metrics: dict, summaries: dict) -> str:
                 + (f" {runs_txt}" if runs_txt else ""))
     laws = s2["laws"]
     kb = basin_counts(laws["bullo_murray"])
-    lo_b, _ = laws["bullo_murray"]["fractions"]["converged"]["wilson95"]
+    lo_b, hi_b = laws["bullo_murray"]["fractions"]["converged"]["wilson95"]
     ours = {law: basin_counts(laws[law]) for law in READINGS if law in laws}
     hi_ours = max((laws[law]["fractions"]["converged"]["wilson95"][1] for law in ours), default=math.nan)
     better = bool(ours) and lo_b > hi_ours
@@ -483,7 +483,7 @@ def claim_remark4(metrics: dict, summaries: dict) -> str:
             f"({fmt(g['kp'])}, {fmt(g['f_diss'])}) {g['count']}/{g['n']}" for g in grid) + " converged within the horizon.")
     return (f"**Remark 4 (the existing law on S²) — {head}.** Remark 4 argues only that Koditschek's theorem cannot be "
             f"applied to the PD+FF error dynamics. With Ψ = ψ∘E and the paper's gains, `bullo_murray` converges from "
-            f"{kb['converged']}/{kb['n']} sampled S² states (95 % Wilson [{fmt(lo_b)}, 1]), against " + cmp_
+            f"{kb['converged']}/{kb['n']} sampled S² states (95 % Wilson [{fmt(lo_b)}, {fmt(hi_b)}]), against " + cmp_
             + f" ({_sweep_fig(s2.get('name'))}; {_sweep_fig(s2.get('name'), 'grid_bullo_murray')})." + grid_txt
             + (f" {runs_txt}" if runs_txt else ""))
 
