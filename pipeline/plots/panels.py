@@ -99,13 +99,15 @@ def entry_panels(series: dict, entries=((1, 1), (1, 2))) -> dict:
 
 
 def effort_panel(series: dict):
-    """Paper subfigure fig9 / fig10: ‖u(t)‖₂ of each law (linear scale). ``series``: {label: (meta, traj)}."""
+    """Paper subfigure fig9 / fig10: ‖u(t)‖₂ of each law (the paper's linear scale; log where the values span more
+    than ``style.DECADES_LOG`` decades). ``series``: {label: (meta, traj)}."""
     colors = [style.SYS_COLOR, style.ALT_COLOR, "tab:purple"]
     fig, ax = _panel(SUBFIG_18_IN, 1.05)
     with style.plt.rc_context(PANEL_STYLE):
         for (label, (meta, traj)), c in zip(series.items(), colors):
             ax.plot(traj["t"], traj["u_norm"], color=c, label=label)
             style.mark_end(ax, meta["t_end"], meta["status"], fontsize=4.5, inside=True)
+        style.log_if_decades(ax, [tr["u_norm"] for _, tr in series.values()])
         ax.set_ylabel(r"$\|u\|_2$")
         ax.set_xlabel(r"$t$ [s]")
         ax.legend(**LEGEND_ABOVE)

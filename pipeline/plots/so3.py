@@ -1,8 +1,6 @@
 """Figures of the SO(3) runs (paper figures ``fig7``–``fig10``): entries of R(t), ‖u(t)‖ of both laws, error and ‖u‖."""
 from __future__ import annotations
 
-import numpy as np
-
 from . import panels, style
 from .labels import SO3_LABELS as LAW_LABELS
 
@@ -45,13 +43,9 @@ def entries_figure(series: dict, entries=((1, 1), (1, 2))):
     return fig
 
 
-DECADES_LOG = 2.0
-"""An effort panel whose positive values span more than this many decades is drawn on a log axis."""
-
-
 def effort_figure(series: dict):
     """Paper figures ``fig9``/``fig10``: ‖u(t)‖₂ of both laws (the paper's linear scale, log where the values span
-    more than DECADES_LOG decades). ``series``: {label: (meta, traj)}."""
+    more than style.DECADES_LOG decades). ``series``: {label: (meta, traj)}."""
     fig, axes = style.figure(1, height_in=2.0)
     colors = [style.SYS_COLOR, style.ALT_COLOR, "tab:purple"]
     with style.plt.rc_context(style.STYLE):
@@ -59,10 +53,7 @@ def effort_figure(series: dict):
             axes[0].plot(traj["t"], traj["u_norm"], color=c, label=label)
             if meta["t_end"] <= traj["t"].iloc[-1] + 1e-9:
                 style.mark_end(axes[0], meta["t_end"], meta["status"])
-        un = np.concatenate([np.asarray(tr["u_norm"], dtype=float) for _, tr in series.values()])
-        un = un[np.isfinite(un) & (un > 0)]
-        if un.size and np.log10(un.max() / un.min()) > DECADES_LOG:
-            axes[0].set_yscale("log")
+        style.log_if_decades(axes[0], [tr["u_norm"] for _, tr in series.values()])
         axes[0].set_ylabel(r"$\|u\|_2$")
         axes[0].set_xlabel(r"$t$ [s]")
         style.legend_above(axes[0], ncol=min(len(series), 3))

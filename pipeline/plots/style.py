@@ -35,6 +35,18 @@ def figure(nrows: int = 1, height_in: float = 2.2, sharex: bool = True, **kw):
     return fig, axes[:, 0]
 
 
+DECADES_LOG = 2.0
+"""A panel of |u| whose positive values span more than this many decades is drawn on a log axis."""
+
+
+def log_if_decades(ax, values) -> None:
+    """Set the y axis of ``ax`` to log when the positive finite ``values`` span more than DECADES_LOG decades."""
+    v = np.concatenate([np.asarray(a, dtype=float).ravel() for a in values]) if len(values) else np.zeros(0)
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size and np.log10(v.max() / v.min()) > DECADES_LOG:
+        ax.set_yscale("log")
+
+
 def legend_above(ax, ncol: int = 2, **kw):
     """The axes' legend in a row above it (outside the data area, so it never covers data)."""
     return ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.02, 1.0, 0.1), mode="expand", ncol=ncol,
@@ -78,20 +90,35 @@ def coordinates_figure(t, ref, sys, status: str, t_end: float, labels=("x", "y",
 
 
 def error_effort_figure(series: dict, error_label: str = "tracking error [rad]"):
-    """Tracking error (log) and |u| (log) against t. ``series``: {label: (t, error, u_norm, status, t_end)}."""
-    fig, axes = figure(2, height_in=3.0)
+    """Tracking error (log) and |u| (log) against t. ``series``: {label: (t, error, u_norm, status, t_end)}.
+
+    One run: the legend above the axes, a run that stopped early marked by a dashed line with its status. Several
+    runs (the compare figures): where each stopped early is a dashed line in its colour and is said in its legend
+    entry ("… — breakdown at t = 0.39 s"), not by texts that would pile up where runs stop close together; the legend
+    sits below the axes, one entry per row."""
+    multi = len(series) > 1
+    fig, axes = figure(2, height_in=3.0 + (0.2 * len(series) if multi else 0.0))
     colors = [SYS_COLOR, ALT_COLOR, "tab:purple", "tab:orange"]
+    handles = []
     with plt.rc_context(STYLE):
         for (label, (t, err, un, status, t_end)), c in zip(series.items(), colors):
             err = np.where(np.asarray(err) > 0, err, np.nan)
-            axes[0].semilogy(t, err, color=c, label=label)
+            if multi and status != "ok":
+                label = f"{label} — {status} at t = {t_end:.3g} s"
+            handles += axes[0].semilogy(t, err, color=c, label=label)
             axes[1].semilogy(t, np.where(np.asarray(un) > 0, un, np.nan), color=c, label=label)
             for ax in axes:
-                mark_end(ax, t_end, status)
+                if not multi:
+                    mark_end(ax, t_end, status)
+                elif status != "ok":
+                    ax.axvline(t_end, color=c, linestyle="--", linewidth=0.7)
         axes[0].set_ylabel(error_label)
         axes[1].set_ylabel(r"$\|u\|$")
         axes[1].set_xlabel(r"$t$ [s]")
-        legend_above(axes[0], ncol=min(len(series), 3))
+        if multi:
+            legend_below(fig, handles, [h.get_label() for h in handles], ncol=1)
+        else:
+            legend_above(axes[0], ncol=1)
         fig.align_ylabels(axes)
     return fig
 

@@ -48,6 +48,13 @@ def _s2_run(status="breakdown"):
     return meta, _embedded_traj(t, ref, sys_, dref, dsys)
 
 
+def _s2_early(t_end: float):
+    """A run that broke down at ``t_end`` (its rows up to there): the compare figures' case of several runs stopping
+    close together."""
+    meta, traj = _s2_run()
+    return {**meta, "t_end": t_end}, traj[traj["t"] <= t_end].reset_index(drop=True)
+
+
 def _liss_run():
     t = _t()
     from pipeline.geometry import lissajous as liss
@@ -90,6 +97,9 @@ def _figures():
     figs = [(f"s2_{k}", f) for k, f in s2.figures("s2_run2-agat_exact", m2, tr2).items()]
     figs += [(f"s2_{k}", f) for k, f in s2.group_figures({"s2_run2-agat_exact": (m2, tr2),
                                                         "s2_run2-agat_printed": _s2_run("ok")}).items()]
+    figs += [("s2_compare_four_laws", s2.group_figures({  # the paper's S² runs: three readings and Bullo–Murray
+        "s2_run1-agat_exact": _s2_early(0.39), "s2_run1-agat_printed": _s2_run("ok"),
+        "s2_run1-agat_literal": _s2_early(0.09), "s2_run1-bullo_murray": _s2_run("ok")})["s2_run1_compare"])]
     figs += [(f"liss_{k}", f) for k, f in lissajous.figures("lissajous_run2-agat_exact", ml, trl).items()]
     figs += [("liss_curve", lissajous.curve_figure())]
     figs += [(f"so3_{k}", f) for k, f in so3.figures("so3_ic1-agat_lie", m3, tr3).items()]
@@ -212,3 +222,31 @@ def test_error_and_effort_panels_spanning_decades_are_log():
             ys = ys[np.isfinite(ys) & (ys > 0)]
             if ys.size and ys.max() / ys.min() > 100:
                 assert ax.get_yscale() == "log", f"{name}: '{lab}' spans {ys.max() / ys.min():.0e} on a linear axis"
+
+
+def _overlap(a, b, tol=TOL_PX) -> bool:
+    return a.x0 < b.x1 - tol and b.x0 < a.x1 - tol and a.y0 < b.y1 - tol and b.y0 < a.y1 - tol
+
+
+def test_texts_do_not_overlap_one_another():
+    """No two texts a reader must read collide: the entries of every legend, the annotations of each 2-D axes
+    (e.g. 'breakdown' labels of runs that stop close together) and that axes' tick labels, pairwise, by their window
+    extents (shrunk by 1 px)."""
+    bad = []
+    for name, fig in _all():
+        r = fig.canvas.get_renderer()
+        for lg in _legends(fig):
+            boxes = [(t.get_text(), t.get_window_extent(r)) for t in lg.get_texts() if t.get_text().strip()]
+            bad += [f"{name}: legend entries {a!r} and {b!r} overlap" for i, (a, ba) in enumerate(boxes)
+                    for b, bb in boxes[i + 1:] if _overlap(ba, bb)]
+        for ax in fig.axes:
+            if ax.name == "3d":
+                continue
+            notes = [(t.get_text(), t.get_window_extent(r)) for t in ax.texts if t.get_visible() and t.get_text().strip()]
+            ticks = [(t.get_text(), t.get_window_extent(r)) for t in [*ax.get_xticklabels(), *ax.get_yticklabels()]
+                     if t.get_visible() and t.get_text().strip() and _inside(t.get_window_extent(r), fig.bbox)]
+            bad += [f"{name}: annotations {a!r} and {b!r} overlap" for i, (a, ba) in enumerate(notes)
+                    for b, bb in notes[i + 1:] if _overlap(ba, bb)]
+            bad += [f"{name}: annotation {a!r} covers tick label {b!r}" for a, ba in notes for b, bb in ticks
+                    if _overlap(ba, bb)]
+    assert not bad, "\n".join(bad)
