@@ -64,7 +64,10 @@ class InertiaConfig:
     """``conf/inertia/<name>.yaml``: the rigid body's inertia matrix (SO(3); symmetric positive definite, checked by
     ``families.so3.parse_inertia``)."""
     name: str = MISSING
-    matrix: List[List[float]] = MISSING
+    matrix: Any = MISSING
+    """3×3 numbers. Not ``List[List[float]]``: OmegaConf 2.3 then refuses integer entries given on the command line
+    (``inertia.matrix=[[4,1,1],…]``: "Value 4 (int) is incompatible with type hint 'float'"), which a reader types
+    naturally; ``families.so3.parse_inertia`` checks shape, finiteness, symmetry and definiteness."""
 
 
 @dataclass

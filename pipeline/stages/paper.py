@@ -13,7 +13,7 @@ under ``paper/``:
 * ``figures/<figure>.pdf`` — each figure enlarged by 1/scale (``magnified_pdf``), so that the source's own
   ``\\includegraphics[scale=s]`` prints it at the size the figures stage drew it (``pipeline.plots.panels``: the paper's
   panels are drawn at the paper's subfigure width);
-* ``provenance.json`` — source and figure hashes, the TeX engine, git state and package versions;
+* ``provenance.json`` — source and figure hashes, the TeX engine, the code commit and package versions (``provenance.provenance``);
 * ``almost-global-tracking.pdf`` — built with ``pdflatex`` (twice) in a temporary folder before
   anything is written, then moved into place; no TeX log is left. Without a TeX engine the stage writes the rest, says in one line how to get the
   PDF, and succeeds (the committed PDF is kept).

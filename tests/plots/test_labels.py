@@ -27,9 +27,11 @@ def test_every_embedded_controller_has_its_own_label():
 def test_compare_legend_shows_the_labels():
     runs = {f"s2_run1-{c}": _run() for c in ("agat_exact", "agat_printed", "agat_literal", "bullo_murray")}
     fig = style.compare_by_experiment(runs)["s2_run1_compare"]
-    shown = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
-    assert shown == [labels.CONTROLLER_LABELS[c] for c in ("agat_exact", "agat_printed", "agat_literal",
-                                                             "bullo_murray")]
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()] + list(fig.legends)
+    shown = [t.get_text() for lg in legends for t in lg.get_texts()]
+    # each entry starts with the controller's label (a run that stopped early adds " — <status> at t = … s")
+    want = [labels.CONTROLLER_LABELS[c] for c in ("agat_exact", "agat_printed", "agat_literal", "bullo_murray")]
+    assert len(shown) == len(want) and all(s.startswith(w) for s, w in zip(shown, want)), shown
 
 
 def test_metrics_table_has_the_controller_label_column(tmp_path):

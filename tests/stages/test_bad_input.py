@@ -86,7 +86,7 @@ BASIC = [
      "experiment.system.R0 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]: det = -1"),
     (["experiment=so3_ic2", "controller=agat_lie", "initial_state_policy=strict"], "experiment.system.R0 = "),
     (["experiment=so3_ic1", "controller=agat_lie", "inertia.matrix=[[4,1,1],[1,5,0.2],[1,2,6.3]]"],
-     "inertia.matrix = [[4.0, 1.0, 1.0], [1.0, 5.0, 0.2], [1.0, 2.0, 6.3]]: not symmetric"),
+     "inertia.matrix = [[4, 1, 1], [1, 5, 0.2], [1, 2, 6.3]]: not symmetric"),
     (["experiment=so3_ic1", "controller=agat_lie", "inertia.matrix=[[1,0,0],[0,-1,0],[0,0,1]]"],
      "not positive definite"),
     (["experiment=so3_ic1", "controller=agat_lie", "controller.p=[4,4.5]"], "controller.p = [4.0, 4.5]"),
@@ -285,8 +285,9 @@ CLASS4 = [
     (["+solver.max_stepp=1"], "solver.max_stepp = 1: unknown key"),
     (["+experiment.system.q00=[1,0,0]"], "experiment.system.q00 = [1, 0, 0]: unknown key"),
     (["experiment=so3_ic1", "controller=agat_lie", "+inertia.matrx=1"], "inertia.matrx = 1: unknown key"),
-    (["+experiment.foo=1"], "experiment.foo = 1: unknown key"),  # the run schema types experiment and inertia
-    (["experiment=so3_ic1", "controller=agat_lie", "inertia.matrix=[[4,1,1],[1,x,0],[1,0,6]]"], "inertia.matrix = "),
+    (["+experiment.foo=1"], "experiment.foo = 1: unknown key"),  # the run schema types experiment and its keys
+    (["experiment=so3_ic1", "controller=agat_lie", "inertia.matrix=[[4,1,1],[1,x,0],[1,0,6]]"],
+     "inertia.matrix[1][1] = 'x': expected a number"),
 ]
 
 
