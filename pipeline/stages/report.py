@@ -278,7 +278,7 @@ def _theorem1(title: str, runs: tuple, metrics: dict, obs: dict, mechanism, extr
 def claim_theorem1_s2(metrics: dict, obs: dict | None = None) -> str:
     """Theorem 1 (thm11) on S²: the paper's two runs under each reading, with the breakdown mechanism of each."""
     return _theorem1("Theorem 1 on S²", S2_RUNS, metrics, obs or {}, s2_mechanism,
-                     "Both breakdowns are predicted by the error map's defects, not by the solver "
+                     "The exact reading's two breakdowns are predicted by the error map's defects, not by the solver "
                      "(tests/test_claim_s2_run1_antipodal_breakdown.py, tests/test_claim_s2_run2_lateral_momentum.py).")
 
 
