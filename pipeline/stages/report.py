@@ -370,8 +370,13 @@ def claim_almost_global(summaries: dict) -> str:
                 if law == PAPER_LAWS[fam][0]:
                     heads.append(f"{j.split(' (')[0]} on {FAMILY_NAMES.get(fam, fam)} (`{law}` {k['converged']}/{k['n']})")
             laws.append(f"`{law}` {_basin_words(k, rec)}{judged}")
+        mech = [f"`{law}` {m.get('fold', 0)} at the fold of d1E itself (gain < {FOLD_GAIN:g}), "
+                f"{m.get('gain_falling', 0)} with the gain falling towards it when |u| reached the cap"
+                for law, rec in (summ.get("laws") or {}).items() if (m := rec.get("breakdown_mechanisms"))]
         parts.append(f"{FAMILY_NAMES.get(fam, fam)} (`{name}`, {summ.get('n')} sampled states per law, horizon "
-                     f"{fmt(cfg.get('horizon'))} s): " + "; ".join(laws) + f" ({_sweep_fig(name)}).")
+                     f"{fmt(cfg.get('horizon'))} s): " + "; ".join(laws) + f" ({_sweep_fig(name)})."
+                     + (f" Of the breakdowns: {'; '.join(mech)} ({_sweep_fig(name, 'breakdown_on_L')})." if mech
+                        else ""))
     missing = [FAMILY_NAMES[f] for f in PAPER_LAWS if f not in {s.get("family") for s in summaries.values()}]
     if missing:
         parts.append(f"No basin study yet on {', '.join(missing)}.")

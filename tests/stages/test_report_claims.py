@@ -54,6 +54,18 @@ def test_almost_global_verdict_follows_the_basin_fractions(summaries):
     assert "not supported on SO(3) (`agat_lie` 60/100)" in R.claim_almost_global(s)
 
 
+def test_almost_global_names_the_breakdown_mechanisms_where_recorded(summaries):
+    """A study with per-row mechanisms (L) gets a sentence with the fold / gain_falling counts of each law and a link
+    to its where-on-L figure; a study without them gets none."""
+    s = copy.deepcopy(summaries)
+    assert "at the fold of d1E itself" not in R.claim_almost_global(s)
+    s["s2_basin"]["laws"]["agat_exact"]["breakdown_mechanisms"] = {"fold": 3, "gain_falling": 11,
+                                                                    "nondifferentiable": 0, "cap": 2}
+    text = R.claim_almost_global(s)
+    assert "`agat_exact` 3 at the fold of d1E itself (gain < 0.01), 11 with the gain falling towards it" in text
+    assert "s2_basin_breakdown_on_L.png" in text
+
+
 def test_step_limited_rows_are_never_not_converged(summaries):
     rec = summaries["s2_basin"]["laws"]["agat_exact"]
     k = R.basin_counts(rec)
