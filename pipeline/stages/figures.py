@@ -74,8 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         figs = draw(Path(args.results), args.pipeline)  # every input checked, every figure drawn, before writing
         with io.output_lock(args.results, out):
             io.remove_stale(out)
-            for stem, fig in figs:
-                written += io.save_figure(fig, out / stem)
+            written += io.save_figures(figs, out)  # rendered by one forked process per CPU
             if args.prune:
                 for f in out.iterdir():
                     if f.suffix in (".pdf", ".png") and f not in set(written):

@@ -18,6 +18,7 @@ import errno
 import fcntl
 import hashlib
 import json
+import multiprocessing
 import os
 import re
 import shutil
@@ -229,3 +230,43 @@ def save_figure(fig, stem: Path | str) -> list[Path]:
             out.append(path)
     plt.close(fig)
     return out
+
+
+_PENDING: list = []
+"""The figures ``save_figures`` hands to its forked workers (inherited at fork, addressed by index)."""
+
+
+def _save_pending(job: tuple[int, str]) -> list[str]:
+    i, out = job
+    stem, fig = _PENDING[i]
+    return [str(p) for p in save_figure(fig, Path(out) / stem)]
+
+
+def save_workers() -> int:
+    """The CPUs this process may run on (the figure writers of ``save_figures``)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def save_figures(figs: list, out: Path, workers: int | None = None) -> list[Path]:
+    """``save_figure`` for every (stem, Figure) of ``figs`` into ``out``; returns the files written. The figures are
+    drawn already (a stage draws and checks everything before it writes); rendering them to PDF and PNG is most of a
+    figure stage's time, so with ``workers`` > 1 (default ``save_workers()``) forked processes render disjoint
+    shares of them — each inherits the drawn figures at fork, and every file is still written atomically, so an
+    error or interrupt in any worker leaves no half-written file. Same bytes as one process (``save_figure`` pins
+    the metadata)."""
+    import matplotlib.pyplot as plt
+
+    global _PENDING
+    out = Path(out)
+    workers = save_workers() if workers is None else workers
+    if workers <= 1 or len(figs) < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return [p for stem, fig in figs for p in save_figure(fig, out / stem)]
+    _PENDING = list(figs)
+    try:
+        with multiprocessing.get_context("fork").Pool(min(workers, len(figs))) as pool:
+            written = pool.map(_save_pending, [(i, str(out)) for i in range(len(figs))], chunksize=1)
+    finally:
+        _PENDING = []
+        for _, fig in figs:
+            plt.close(fig)
+    return [Path(p) for files in written for p in files]

@@ -63,8 +63,7 @@ def main(argv: list[str] | None = None) -> int:
         figs = draw(d)  # inputs checked and figures drawn before anything is written
         with io.output_lock(d.resolve().parent.parent, out):
             io.remove_stale(out)
-            for stem, fig in figs:
-                written += io.save_figure(fig, out / stem)
+            written += io.save_figures(figs, out)
     except (BadInput, io.Locked) as err:
         return fail(err)
     print(f"wrote {len(written)} files to {out}/")

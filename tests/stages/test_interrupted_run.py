@@ -8,6 +8,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 from pipeline.stages import figures, io, metrics, report, simulate
 
 from ..conftest import REPO
@@ -122,3 +124,40 @@ def test_each_stage_removes_stale_temp_files_of_its_own_outputs(tmp_path, capsys
     assert report.main(["--results", str(results), "--pipeline", str(pipe), "--figures", str(figs)]) == 0
     assert not any(p.exists() for p in stale)
     assert all(p.exists() for p in unrelated)
+
+
+def test_figures_rendered_by_forked_workers_are_the_bytes_of_one_process(tmp_path):
+    """io.save_figures with 2 workers writes the same files, byte for byte, as a single process (the metadata is
+    pinned, so the renderer's output depends only on the figure), and leaves no temporary file."""
+    import matplotlib.pyplot as plt
+
+    def drawn():
+        figs = []
+        for k in range(3):
+            fig, ax = plt.subplots()
+            ax.plot([0, 1, 2], [k, k * k, 1])
+            figs.append((f"f{k}", fig))
+        return figs
+
+    one, two = tmp_path / "one", tmp_path / "two"
+    one.mkdir(), two.mkdir()
+    a = io.save_figures(drawn(), one, workers=1)
+    b = io.save_figures(drawn(), two, workers=2)
+    assert sorted(p.name for p in a) == sorted(p.name for p in b) == sorted(f"f{k}.{e}" for k in range(3)
+                                                                             for e in ("pdf", "png"))
+    for p in a:
+        assert p.read_bytes() == (two / p.name).read_bytes(), p.name
+    assert sorted(x.name for x in two.iterdir()) == sorted(p.name for p in b)
+
+
+def test_a_failing_figure_writer_in_a_worker_is_reported(tmp_path, monkeypatch):
+    """An error while a forked worker renders a figure reaches the stage (it is raised by save_figures)."""
+    import matplotlib.pyplot as plt
+
+    def broken(fig, stem):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(io, "save_figure", broken)
+    figs = [(f"f{k}", plt.subplots()[0]) for k in range(2)]
+    with pytest.raises(OSError, match="disk full"):
+        io.save_figures(figs, tmp_path, workers=2)
