@@ -1,5 +1,5 @@
 """Closed-loop kernels of the Lissajous family (``pipeline.families.lissajous``) for the compiled integrator
-(contract of /work/notes/core_interface.md: ``field``, ``project``, ``drift``, ``error``).
+(the contract of ``control.closed_loop``: ``field``, ``project``, ``drift``, ``error``).
 
 State x, length 6:  x = (γ, γ̇)  (``families.lissajous.split``); the reference is analytic in t (no state).
 

@@ -1,5 +1,5 @@
 """Closed-loop kernels of the S² family (``pipeline.families.s2``) for the compiled integrator (contract of
-/work/notes/core_interface.md: ``field``, ``project``, ``drift``, ``error``).
+``control.closed_loop``: ``field``, ``project``, ``drift``, ``error``).
 
 State x, length 12:  x = (γ, γ̇, γ_r, γ̇_r)   (``families.s2.split``).
 
