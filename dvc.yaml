@@ -5,8 +5,8 @@
 # Issue 12: every output is `persist: true` — DVC does not delete it before running the stage. Each stage checks its
 # inputs first and replaces its outputs only when it succeeded (runs are written aside and swapped in), so a failed
 # `dvc repro` (e.g. `dvc repro -s metrics` with runs missing) costs no committed output. Recovery, should an output
-# be lost anyway: `dvc checkout <out>` for the cached ones (runs, outcomes.parquet), `git checkout -- <out>` for the
-# committed ones (metrics, tables, plots, figures, REPORT.md, summary.json).
+# be lost anyway: `dvc checkout <out>` for the cached ones (the runs), `git checkout -- <out>` for the committed ones
+# (metrics, tables, plots, figures, REPORT.md, the studies' outcomes.parquet and summary.json).
 vars:
   - conf/pipeline.yaml
 
@@ -334,7 +334,8 @@ stages:
       params:
         - conf/sweep/${key}.yaml:
       outs:
-        - results/sweeps/${key}/outcomes.parquet:
+        - results/sweeps/${key}/outcomes.parquet:   # committed (≈ 0.03–0.4 MB a study): a fresh clone has the study
+            cache: false                            # up to date; `dvc repro -f sweep@<study>` runs it again
             persist: true
       metrics:
         - results/sweeps/${key}/summary.json:
