@@ -23,8 +23,13 @@ from pathlib import Path
 
 from .results import REPO, BadInput, fail, pipeline_config
 
-INTEGRATOR_WEIGHT = 4
-"""The integrator's compile time in units of one closed loop's (measured: ≈ 15 s against ≈ 3–4 s)."""
+COMPILE_SECONDS = {"integrator": 22.0, "lissajous": 22.0, "s2": 19.5, "torus": 13.5, "so3": 8.5}
+"""Cold compile time of the integrator (single runs and batches) and of each family's loops of conf/pipeline.yaml, in
+seconds of one core (measured one item after the other in a cold cache: ``python tests/benchmarks/compile_profile.py``).
+They deal the work out to the processes; the loop count alone put the integrator, L and the torus (50 s) beside S²
+and SO(3) (30 s)."""
+SECONDS_PER_LOOP = 4.0
+"""The weight per distinct loop of a family not in ``COMPILE_SECONDS`` (a new manifold, until it is measured)."""
 
 
 def pipeline_items(pipeline_yaml: Path) -> dict[str, list[tuple[str, str, bool]]]:
@@ -49,15 +54,20 @@ def pipeline_items(pipeline_yaml: Path) -> dict[str, list[tuple[str, str, bool]]
     return out
 
 
+def weight(family: str, items: list) -> float:
+    """A family's compile weight (``COMPILE_SECONDS``, else ``SECONDS_PER_LOOP`` per distinct loop)."""
+    return COMPILE_SECONDS.get(family, SECONDS_PER_LOOP * len({c for _, c, _ in items}))
+
+
 def deal(families: dict[str, list], jobs: int) -> list[list[str]]:
-    """The families dealt out to ``jobs`` processes, greedily by their number of distinct loops; the first process
-    also compiles the integrator (INTEGRATOR_WEIGHT)."""
-    loads = [INTEGRATOR_WEIGHT] + [0] * (jobs - 1)
+    """The families dealt out to ``jobs`` processes, greedily, the heaviest first (``weight``), each to the process with
+    the least work so far; the first process also compiles the integrator (``COMPILE_SECONDS["integrator"]``)."""
+    loads = [COMPILE_SECONDS["integrator"]] + [0.0] * (jobs - 1)
     out: list[list[str]] = [[] for _ in range(jobs)]
-    for fam in sorted(families, key=lambda f: (-len({c for _, c, _ in families[f]}), f)):
+    for fam in sorted(families, key=lambda f: (-weight(f, families[f]), f)):
         i = loads.index(min(loads))
         out[i].append(fam)
-        loads[i] += len({c for _, c, _ in families[fam]})
+        loads[i] += weight(fam, families[fam])
     return [o for o in out if o] or [[]]
 
 

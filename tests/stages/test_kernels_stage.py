@@ -1,6 +1,6 @@
 """The kernel warm-up (pipeline.stages.kernels): it reads the loops the pipeline uses from conf/pipeline.yaml (every
 paper run's experiment × controller, every basin study's laws, marked as batch), deals the families out to the
-processes with the integrator's weight on the first, and stamps a complete cache so the next call returns at once."""
+processes by their measured compile times, the integrator's on the first, and stamps a complete cache so the next call returns at once."""
 import json
 
 import yaml
@@ -27,14 +27,28 @@ def test_items_are_the_pipelines_runs_and_study_laws():
             assert node["manifold"] == fam
 
 
-def test_deal_balances_loops_and_gives_every_family_once():
+def test_deal_balances_compile_weights_and_gives_every_family_once(monkeypatch):
+    monkeypatch.setitem(kernels.COMPILE_SECONDS, "integrator", 16.0)
     fams = {"a": [("e", "c1", False), ("e", "c2", False), ("e", "c3", False), ("e", "c4", False)],
             "b": [("f", "c1", True), ("g", "c1", False)], "c": [("h", "c1", False), ("h", "c2", True)]}
     groups = kernels.deal(fams, 2)
     assert sorted(f for g in groups for f in g) == ["a", "b", "c"]
-    # greedily by distinct loops (a 4, c 2, b 1); the first process starts at the integrator's weight 4
+    # unmeasured families weigh SECONDS_PER_LOOP a loop (a 16 s, c 8 s, b 4 s): a to the second process (the first
+    # holds the integrator's 16 s), c to the first (a tie goes to the first), b to the second (24 s against 20 s)
     assert groups == [["c"], ["a", "b"]]
     assert kernels.deal(fams, 1) == [["a", "c", "b"]]
+    monkeypatch.undo()
+    # the pipeline's families by their measured weights: greedy largest-first keeps Graham's bound for m = 2
+    # processes, makespan <= (4/3 - 1/(3m)) x the best split, found here by trying every split
+    pipe = kernels.pipeline_items(REPO / "conf" / "pipeline.yaml")
+    w = {f: kernels.weight(f, pipe[f]) for f in pipe}
+    first = kernels.COMPILE_SECONDS["integrator"]
+    loads = [sum(w[f] for f in g) for g in kernels.deal(pipe, 2)]
+    loads[0] += first
+    names = sorted(w)
+    best = min(max(first + sum(w[f] for k, f in enumerate(names) if mask >> k & 1),
+                   sum(w[f] for k, f in enumerate(names) if not mask >> k & 1)) for mask in range(2 ** len(names)))
+    assert max(loads) <= (4 / 3 - 1 / 6) * best, (loads, best)
 
 
 def test_a_stamped_cache_returns_at_once(tmp_path, monkeypatch, capsys):
