@@ -16,6 +16,12 @@ import pytest
 from pipeline.stages import INTERRUPTED, io
 from pipeline.stages.results import REPO
 
+def _env() -> dict:
+    """The stage's environment: this one without the pipeline's own variables (a lock holder's name, the cache
+    directory a parent chose), which a stage started by hand does not inherit either."""
+    return {k: v for k, v in os.environ.items() if not k.startswith("AGAT_")} | {"PYTHONPATH": str(REPO)}
+
+
 LONG = ["horizon=10000", "output_dt=0.01", "progress=false"]  # several seconds of integration and writing
 CASES = [
     ("simulate", ["experiment=s2_run1", "controller=bullo_murray", "run_id=long", *LONG]),
@@ -28,7 +34,7 @@ CASES = [
 @pytest.mark.parametrize("what, argv", CASES, ids=[c[0] for c in CASES])
 def test_ctrl_c_prints_one_line_and_leaves_no_half_written_output(what, argv, tmp_path):
     module = "pipeline.stages." + what.split()[0]
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = _env()
     proc = subprocess.Popen([sys.executable, "-m", module, *argv], cwd=tmp_path, env=env, start_new_session=True,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     locks = lambda: list((tmp_path / "results").rglob(io.LOCK_DIR))  # noqa: E731 - beside the output folder
@@ -41,7 +47,7 @@ def test_ctrl_c_prints_one_line_and_leaves_no_half_written_output(what, argv, tm
     _, err = proc.communicate(timeout=600)
     lines = [ln for ln in err.splitlines() if ln.strip()]
     assert "Traceback" not in err, err
-    assert lines == [INTERRUPTED], err
+    assert lines == [INTERRUPTED], (proc.returncode, err)  # an exit status 0 here: SIGINT was not delivered
     assert proc.returncode in (-signal.SIGINT, 128 + signal.SIGINT), (proc.returncode, err)
     staged = [p for p in (tmp_path / "results").rglob(f"{io.TMP_PREFIX}*")]
     assert staged == [], staged  # the parent's staged folders removed on the way out
@@ -55,7 +61,7 @@ def test_ctrl_c_of_a_stage_with_forked_workers_prints_one_line(tmp_path):
     is still one line (the workers ignore SIGINT; the parent's pool terminates them); only the first run, done in
     the parent before the workers started, may be finished, and no run folder is half-written."""
     runs = ["so3_ic1-agat_lie", "so3_ic1-bullo_murray", "so3_ic2-agat_lie", "so3_ic2-bullo_murray"]
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = _env()
     proc = subprocess.Popen([sys.executable, "-m", "pipeline.stages.simulate_runs", *runs, "--workers", "2"],
                             cwd=tmp_path, env=env, start_new_session=True, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
@@ -69,7 +75,7 @@ def test_ctrl_c_of_a_stage_with_forked_workers_prints_one_line(tmp_path):
     os.killpg(proc.pid, signal.SIGINT)  # a worker's run is staged: the workers are running
     _, err = proc.communicate(timeout=600)
     assert "Traceback" not in err, err
-    assert [ln for ln in err.splitlines() if ln.strip()] == [INTERRUPTED], err
+    assert [ln for ln in err.splitlines() if ln.strip()] == [INTERRUPTED], (proc.returncode, err)
     assert proc.returncode in (-signal.SIGINT, 128 + signal.SIGINT), (proc.returncode, err)
     finished = {p.name for p in folder.iterdir() if (p / "meta.json").is_file()}
     assert finished <= {runs[0]}, finished
