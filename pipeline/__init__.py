@@ -19,9 +19,9 @@ KERNEL_FILES = ("kernels.py",)
 """Kernel modules at the package's top level (the compile-time objects every kernel layer uses)."""
 
 
-def _numba_cache_dir() -> str:
+def _numba_cache_dir(pkg: str | None = None) -> str:
     """<repo>/.numba_cache/<12 hex digits of a hash of the kernel sources: pipeline/kernels.py and
-    pipeline/{geometry,control,sim}/*.py>.
+    pipeline/{geometry,control,sim}/*.py> — of this package, or of the package folder ``pkg`` (another copy).
 
     numba's on-disk cache (``cache=True``) of a function is keyed on *its own* file only, but the functions it calls
     are compiled into it: a change in a callee's file (a closed loop's kernel inside ``sim.core.integrate``) would
@@ -31,7 +31,7 @@ def _numba_cache_dir() -> str:
     """
     import hashlib
 
-    pkg = _os.path.dirname(_os.path.abspath(__file__))
+    pkg = _os.path.abspath(pkg or _os.path.dirname(_os.path.abspath(__file__)))
     digest = hashlib.sha1()
     for name in KERNEL_FILES:
         digest.update(name.encode())

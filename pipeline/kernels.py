@@ -117,6 +117,40 @@ def _lock_cache_index() -> None:
 
 _lock_cache_index()
 
+
+def _cache_by_package_path() -> None:
+    """File numba's on-disk cache of this package's kernels under their folder's place in the package
+    (``pipeline.sim``, ``pipeline.control`` …) instead of numba's ``<folder>_<sha1 of the folder's absolute path>``,
+    so that two copies of the same sources at different paths can share one cache directory (the end-to-end test's
+    copy of the checkout loads the kernels ``make test`` compiled, instead of compiling them again). Safe because the
+    directory is already one per state of the kernel sources (``pipeline._numba_cache_dir``) and numba's index of each
+    function keeps a hash of its source file's content: a copy with other sources never loads this one's code.
+    Functions outside the package are filed as numba files them."""
+    import os
+
+    from numba.core import caching
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the folder that holds the package
+    package = os.path.join(root, __name__.split(".")[0])
+
+    class PackageCacheLocator(caching.UserProvidedCacheLocator):
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if not os.path.abspath(py_file).startswith(package + os.sep):
+                return None
+            return super().from_function(py_func, py_file)
+
+        @classmethod
+        def get_suitable_cache_subpath(cls, py_file):
+            return os.path.relpath(os.path.dirname(os.path.abspath(py_file)), root).replace(os.sep, ".")
+
+    classes = caching.CacheImpl._locator_classes
+    if not any(c.__name__ == PackageCacheLocator.__name__ for c in classes):
+        classes.insert(0, PackageCacheLocator)
+
+
+_cache_by_package_path()
+
 KERNEL_OPTIONS = dict(cache=True, error_model="numpy")
 """numba.njit options of every per-state kernel (no fastmath; numpy error model: 1/0 = inf, never an exception)."""
 

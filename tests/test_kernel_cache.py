@@ -62,3 +62,46 @@ def test_second_process_loads_the_compiled_core_from_the_cache(tmp_path):
     other = _run(tmp_path, "bullo_murray")  # another loop: its own field compiles, the integrator does not
     assert not any("sim.core" in c or "sim.stepping" in c for c in other["compiled"])
     assert other["single_hits"] == 1 and other["batch_hits"] == 1
+
+
+COPY_SCRIPT = r"""
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from numba.core import event
+compiled = []
+class Listener(event.Listener):
+    def on_start(self, ev):
+        compiled.append(str(ev.data.get("dispatcher")))
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", Listener())
+import pipeline
+from pipeline.geometry import sphere
+assert pipeline.__file__.startswith(sys.argv[1]), pipeline.__file__
+out = np.empty((3, 3))
+sphere.tangent_projector_k(np.array([0.0, 0.6, 0.8]), out)
+print(json.dumps({"compiled": compiled, "hits": sum(sphere.tangent_projector_k.stats.cache_hits.values())}))
+"""
+
+
+def test_two_copies_of_the_sources_at_different_paths_share_one_cache(tmp_path):
+    """numba files a kernel by its folder's place in the package (``pipeline.kernels._cache_by_package_path``), not by
+    the folder's absolute path: a copy of the package elsewhere (the end-to-end test's copy of the checkout) loads
+    what this one compiled into the same cache directory, without compiling."""
+    import shutil
+
+    for name in ("a", "b"):
+        shutil.copytree(REPO / "pipeline", tmp_path / name / "pipeline", ignore=shutil.ignore_patterns("__pycache__"))
+    env = {k: v for k, v in os.environ.items() if k != "AGAT_NUMBA_CACHE_AUTO"}
+    env["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")
+
+    def run(name):
+        out = subprocess.run([sys.executable, "-c", COPY_SCRIPT, str(tmp_path / name)], env=env, check=True,
+                             capture_output=True, text=True, cwd=tmp_path).stdout
+        return json.loads(out.strip().splitlines()[-1])
+
+    first, second = run("a"), run("b")
+    assert any("tangent_projector_k" in c for c in first["compiled"]) and first["hits"] == 0  # a cold cache
+    assert second["compiled"] == [] and second["hits"] == 1  # the other copy's machine code, loaded
+    assert sorted(p.name for p in (tmp_path / "cache").iterdir()) == ["pipeline", "pipeline.geometry"]

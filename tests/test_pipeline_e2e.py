@@ -6,9 +6,12 @@ every stage once and produces every declared output — runs, metrics, tables, f
 figures, the report and the paper —, a second `dvc repro` has nothing to do, and a forced `dvc repro --force`
 rewrites every output and dvc.lock byte-identically (issue 13: no timing, host or dirty flag inside any of them).
 
-The copy lives in a fixed folder per checkout (``E2E``, in the system's temporary folder) whose numba cache
-(``.numba_cache``) is kept from one test session to the next: the copy compiles its kernels once, as a fresh clone
-does, and loads them afterwards. Everything else in it is made anew each time."""
+The copy lives in a fixed folder per checkout (``E2E``, in the system's temporary folder), made anew each time. It
+loads its kernels from this checkout's numba cache — the directory named by its own kernel sources, which are this
+checkout's (``pipeline._numba_cache_dir``; numba files them by their place in the package,
+``pipeline.kernels._cache_by_package_path``) —
+so ``make test`` compiles them once, in its ``kernels`` step, not a second time in here (≈ 80 s of CPU in a fresh
+clone). Compiling from cold is tested apart: ``tests/test_kernel_cache.py``, ``tests/test_kernels_cache_lock.py``."""
 import contextlib
 import fcntl
 import hashlib
@@ -23,6 +26,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+
+from pipeline import _numba_cache_dir
 
 from .conftest import REPO
 
@@ -45,8 +50,8 @@ def _tracked_files():
 
 @contextlib.contextmanager
 def _fresh_copy():
-    """E2E/repo with the tracked files (no figures/, results/, dvc.lock) and the small pipeline, committed; its
-    .numba_cache kept. One test session at a time per checkout (a lock next to it)."""
+    """E2E/repo with the tracked files (no figures/, results/, dvc.lock) and the small pipeline, committed. One test
+    session at a time per checkout (a lock next to it)."""
     E2E.mkdir(parents=True, exist_ok=True)
     with open(E2E / "lock", "w") as lock:
         try:
@@ -55,9 +60,7 @@ def _fresh_copy():
             pytest.skip(f"another test session uses {E2E}")
         copy = E2E / "repo"
         if copy.exists():
-            for p in copy.iterdir():
-                if p.name != ".numba_cache":
-                    shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+            shutil.rmtree(copy)
         for rel in _tracked_files():
             src = REPO / rel
             if not src.is_file() or rel.startswith(("figures/", "results/")) or rel == "dvc.lock":
@@ -84,6 +87,7 @@ def _fresh_copy():
 
 def _run(copy, argv):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "AGAT_"))}
+    env["NUMBA_CACHE_DIR"] = str(REPO / ".numba_cache" / Path(_numba_cache_dir(str(copy / "pipeline"))).name)
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
     env.pop("DVC_NO_ANALYTICS", None)
     proc = subprocess.run(argv, cwd=copy, env=env, capture_output=True, text=True)
