@@ -1,6 +1,7 @@
 """End to end, the pipeline's wiring — not its numbers, which the other tests check: in a fresh copy of the repository
 with a small pipeline of its own (conf/pipeline.yaml: the nine runs the paper's figures need, three families; the
-three basin studies at 24 states, grids of two cells; the tune stage at 4 trials per study; horizons of 1 s), `make reproduce`'s command
+three basin studies at 24 states, grids of two cells; the tune stage at 4 trials for one run of each family;
+horizons of 1 s), `make reproduce`'s command
 (``python -m pipeline.stages.reproduce``: dvc.yaml's written stages, the two branches at once, then the rest) runs
 every stage once and produces every declared output — runs, metrics, tables, figures, basin studies and their
 figures, the report and the paper —, a second `dvc repro` has nothing to do, and a forced `dvc repro --force`
@@ -75,8 +76,10 @@ def _fresh_copy():
         for f in [*(copy / "conf" / "experiment").glob("*.yaml"), *(copy / "conf" / "sweep").glob("*.yaml"),
                   *(copy / "conf" / "tune").glob("*.yaml")]:
             f.write_text(re.sub(r"^horizon: .*$", f"horizon: {HORIZON}", f.read_text(), flags=re.M))
-        for f in (copy / "conf" / "tune").glob("*.yaml"):  # the tune stage at a toy budget (tests/stages/test_tune.py)
+        # the tune stage at a toy budget (tests/stages/test_tune.py): 4 trials, a population of 2, a family's first run
+        for f in (copy / "conf" / "tune").glob("*.yaml"):
             text = re.sub(r"^(\s+)n_trials: .*$", r"\1n_trials: 4", f.read_text(), flags=re.M)
+            text = re.sub(r"^(\s+)experiments: \[(\w+),.*\]", r"\1experiments: [\2]", text, flags=re.M)
             f.write_text(re.sub(r"^(\s+)population_size: .*$", r"\1population_size: 2", text, flags=re.M))
         git = ["git", "-c", "user.email=ci@example.invalid", "-c", "user.name=ci"]
         subprocess.run(git + ["init", "-q"], cwd=copy, check=True)
