@@ -16,6 +16,14 @@ import pytest
 from pipeline.stages import INTERRUPTED, io
 from pipeline.stages.results import REPO
 
+def _as_in_a_terminal() -> None:
+    """In the stage's process before it starts: SIGINT handled by default, as in a terminal's foreground job. A
+    command started in the background by a shell without job control (``cmd &`` in a script, ``(make test &)``)
+    inherits SIGINT ignored, Python then keeps it ignored, and a stage started from there would not see the Ctrl-C
+    this test sends (it ran to its end: exit status 0, nothing on stderr)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _env() -> dict:
     """The stage's environment: this one without the pipeline's own variables (a lock holder's name, the cache
     directory a parent chose), which a stage started by hand does not inherit either."""
@@ -36,6 +44,7 @@ def test_ctrl_c_prints_one_line_and_leaves_no_half_written_output(what, argv, tm
     module = "pipeline.stages." + what.split()[0]
     env = _env()
     proc = subprocess.Popen([sys.executable, "-m", module, *argv], cwd=tmp_path, env=env, start_new_session=True,
+                            preexec_fn=_as_in_a_terminal,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     locks = lambda: list((tmp_path / "results").rglob(io.LOCK_DIR))  # noqa: E731 - beside the output folder
     deadline = time.monotonic() + 600
@@ -63,8 +72,8 @@ def test_ctrl_c_of_a_stage_with_forked_workers_prints_one_line(tmp_path):
     runs = ["so3_ic1-agat_lie", "so3_ic1-bullo_murray", "so3_ic2-agat_lie", "so3_ic2-bullo_murray"]
     env = _env()
     proc = subprocess.Popen([sys.executable, "-m", "pipeline.stages.simulate_runs", *runs, "--workers", "2"],
-                            cwd=tmp_path, env=env, start_new_session=True, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            cwd=tmp_path, env=env, start_new_session=True, preexec_fn=_as_in_a_terminal,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     folder = tmp_path / "results" / "runs"
     deadline = time.monotonic() + 600
     while proc.poll() is None and time.monotonic() < deadline and not (
