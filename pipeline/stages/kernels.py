@@ -143,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     work = [({f: fams[f] for f in g}, args.pipeline.parent, i == 0) for i, g in enumerate(groups)]
     started = time.perf_counter()
     print(f"kernels: compiling or loading the loops of {', '.join(sorted(fams))} in {len(work)} process(es) "
-          f"(the first a few minutes on a fresh clone, then seconds)", flush=True)
+          f"(≈ 45 s of compiling on 2 cores in a fresh clone; loading, a few seconds)", flush=True)
     if len(work) == 1:
         results = [_warm(work[0])]
     else:
