@@ -6,9 +6,9 @@ stages run (``make reproduce`` and ``make test`` call it; it writes nothing but 
 
 What the pipeline uses is read from ``conf/pipeline.yaml``: each paper run's closed loop (its C-callable functions and
 the row kernels of its observables) and each basin study's laws, plus the integrator itself (single runs and
-batches, DOP853). The families are dealt out to the processes (greedily, by their number of loops; the first process
-also compiles the integrator); they share the cache directory of this checkout's kernel sources
-(``pipeline._numba_cache_dir``). A cold compile costs about as much CPU time as compiling in the stages would, but
+batches, DOP853). The families are dealt out to the processes (greedily, the heaviest first, by their measured compile
+times ``COMPILE_SECONDS``; the first process also compiles the integrator); they share the cache directory of this
+checkout's kernel sources (``pipeline._numba_cache_dir``). A cold compile costs about as much CPU time as compiling in the stages would, but
 on both cores at once; once a cache directory is complete, a stamp in it makes the next call return at once.
 """
 from __future__ import annotations
