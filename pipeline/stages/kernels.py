@@ -6,10 +6,11 @@ stages run (``make reproduce`` and ``make test`` call it; it writes nothing but 
 
 What the pipeline uses is read from ``conf/pipeline.yaml``: each paper run's closed loop (its C-callable functions and
 the row kernels of its observables) and each basin study's laws, plus the integrator itself (single runs and
-batches, DOP853). The families are dealt out to the processes (greedily, the heaviest first, by their measured compile
-times ``COMPILE_SECONDS``; the first process also compiles the integrator); they share the cache directory of this
-checkout's kernel sources (``pipeline._numba_cache_dir``). A cold compile costs about as much CPU time as compiling in the stages would, but
-on both cores at once; once a cache directory is complete, a stamp in it makes the next call return at once.
+batches, DOP853). The families are dealt out to the processes (greedily, the heaviest first, by their measured
+compile times ``COMPILE_SECONDS``; the first process also compiles the integrator); they share the cache directory of
+this checkout's kernel sources (``pipeline._numba_cache_dir``). A cold compile costs about as much CPU time as
+compiling in the stages would, but on both cores at once; once a cache directory is complete, a stamp in it makes the
+next call return at once.
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ from .results import REPO, BadInput, fail, pipeline_config
 
 COMPILE_SECONDS = {"integrator": 22.0, "lissajous": 22.0, "s2": 19.5, "torus": 13.5, "so3": 8.5}
 """Cold compile time of the integrator (single runs and batches) and of each family's loops of conf/pipeline.yaml, in
-seconds of one core (measured one item after the other in a cold cache: ``python tests/benchmarks/compile_profile.py``).
+seconds of one core (``_warm`` in one process, in a cold cache: ``tests/benchmarks/compile_profile.py``).
 They deal the work out to the processes; the loop count alone put the integrator, L and the torus (50 s) beside S²
 and SO(3) (30 s)."""
 SECONDS_PER_LOOP = 4.0
@@ -72,8 +73,10 @@ def deal(families: dict[str, list], jobs: int) -> list[list[str]]:
 
 
 def _warm(args: tuple) -> dict:
-    """One process: compile (or load) the integrator if asked, then every loop of its families (C functions, the
-    batch API its observables use) — without integrating, so that the integrator compiles in one process only."""
+    """One process: compile (or load) every loop of its families (C functions, the batch API its observables use),
+    then the integrator if asked, with the first of those loops (single run and batch) — so that the integrator
+    compiles in one process only. Returns the items done, the seconds in all and per family (``"integrator"`` for
+    the integrator: ``COMPILE_SECONDS`` is this, measured in a cold cache, ``tests/benchmarks/compile_profile.py``)."""
     import warnings
 
     import numpy as np
@@ -84,25 +87,17 @@ def _warm(args: tuple) -> dict:
 
     family_items, conf_dir, integrator = args
     started = time.perf_counter()
-    done = []
+    done: list[str] = []
+    per: dict[str, float] = {}
     warnings.simplefilter("ignore")
     with initialize_config_dir(config_dir=str(conf_dir), version_base="1.3"):
         def spec(experiment, controller):
             return run_spec(to_plain(compose("config", overrides=[f"experiment={experiment}",
                                                                   f"controller={controller}", "horizon=0.01"])))
 
-        if integrator:
-            from ..sim.batch import BatchSettings, simulate_batch
-
-            first = next(iter(item for items in family_items.values() for item in items), None)
-            if first is not None:
-                s = spec(first[0], first[1])
-                fam = families.FAMILIES[s.family]
-                families.run(s, twin=False)
-                simulate_batch(fam.build(s), fam.basin_initial_states(s, 1, 2, 1.0)[0], BatchSettings(horizon=0.01))
-                done.append("integrator")
         for family, items in family_items.items():
             fam = families.FAMILIES[family]
+            t0 = time.perf_counter()
             for experiment, controller, _ in items:
                 s = spec(experiment, controller)
                 loop = fam.build(s)
@@ -113,7 +108,19 @@ def _warm(args: tuple) -> dict:
                 loop.error(t, X)
                 loop.drift(X)
                 done.append(f"{experiment}-{controller}")
-    return {"done": done, "seconds": round(time.perf_counter() - started, 1), "pid": os.getpid()}
+            per[family] = round(time.perf_counter() - t0, 1)
+        first = next(iter(item for items in family_items.values() for item in items), None)
+        if integrator and first is not None:
+            from ..sim.batch import BatchSettings, simulate_batch
+
+            t0 = time.perf_counter()
+            s = spec(first[0], first[1])
+            fam = families.FAMILIES[s.family]
+            families.run(s, twin=False)
+            simulate_batch(fam.build(s), fam.basin_initial_states(s, 1, 2, 1.0)[0], BatchSettings(horizon=0.01))
+            done.append("integrator")
+            per["integrator"] = round(time.perf_counter() - t0, 1)
+    return {"done": done, "seconds": round(time.perf_counter() - started, 1), "per": per, "pid": os.getpid()}
 
 
 def stamp_path(pipeline_yaml: Path) -> Path:
