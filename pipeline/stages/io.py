@@ -374,31 +374,58 @@ def _save_pending(job: tuple[int, str]) -> list[str]:
     return [str(p) for p in save_figure(fig, Path(out) / stem)]
 
 
-def save_workers() -> int:
-    """The CPUs this process may run on (the figure writers of ``save_figures``)."""
+def cpus() -> int:
+    """The CPUs this process may run on."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def workers() -> int:
+    """The processes a stage shares its independent jobs among (``forked_map``): ``$AGAT_WORKERS`` if set, else
+    ``cpus()``. Raises ``ConfigError`` naming the variable if it is not a positive whole number."""
+    env = os.environ.get("AGAT_WORKERS", "")
+    if not env:
+        return cpus()
+    if not env.isdigit() or int(env) < 1:
+        from ..spec import ConfigError
+
+        raise ConfigError("AGAT_WORKERS", env, "expected a number of processes",
+                          "a whole number ≥ 1; 1 runs every job in the stage's own process")
+    return int(env)
+
+
+def forked_map(job: Callable[[Any], Any], items, workers: int) -> Iterator:
+    """``job(item)`` for every item, yielded in the items' order; with ``workers`` > 1 and two items or more, computed
+    by that many forked processes (one item at a time each, the next to whichever is free). A worker inherits the
+    parent's state at fork, so ``job`` — a module-level function — takes a small item (an index) and reads its
+    inputs from a module global the caller set before iterating. The workers ignore SIGINT (``ignore_sigint``):
+    Ctrl-C raises KeyboardInterrupt in the parent only, and leaving the ``Pool`` block terminates the workers at once
+    (a ProcessPoolExecutor would wait for their jobs). The results, and so the caller's outputs, do not depend on
+    ``workers``."""
+    items = list(items)
+    if workers <= 1 or len(items) < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        yield from map(job, items)
+        return
+    from . import ignore_sigint
+
+    with multiprocessing.get_context("fork").Pool(min(workers, len(items)), initializer=ignore_sigint) as pool:
+        yield from pool.imap(job, items, chunksize=1)
 
 
 def save_figures(figs: list, out: Path, workers: int | None = None) -> list[Path]:
     """``save_figure`` for every (stem, Figure) of ``figs`` into ``out``; returns the files written. The figures are
     drawn already (a stage draws and checks everything before it writes); rendering them to PDF and PNG is most of a
-    figure stage's time, so with ``workers`` > 1 (default ``save_workers()``) forked processes render disjoint
-    shares of them — each inherits the drawn figures at fork, and every file is still written atomically, so an
+    figure stage's time, so with ``workers`` > 1 (default ``cpus()``) forked processes render disjoint shares of them
+    (``forked_map``) — each inherits the drawn figures at fork, and every file is still written atomically, so an
     error or interrupt in any worker leaves no half-written file. Same bytes as one process (``save_figure`` pins
     the metadata). A stem may be a path (``sweep_figures`` writes several folders with one pool)."""
     import matplotlib.pyplot as plt
 
     global _PENDING
     out = Path(out)
-    workers = save_workers() if workers is None else workers
-    if workers <= 1 or len(figs) < 2 or "fork" not in multiprocessing.get_all_start_methods():
-        return [p for stem, fig in figs for p in save_figure(fig, out / stem)]
     _PENDING = list(figs)
     try:
-        from . import ignore_sigint
-
-        with multiprocessing.get_context("fork").Pool(min(workers, len(figs)), initializer=ignore_sigint) as pool:
-            written = pool.map(_save_pending, [(i, str(out)) for i in range(len(figs))], chunksize=1)
+        written = list(forked_map(_save_pending, [(i, str(out)) for i in range(len(figs))],
+                                  cpus() if workers is None else workers))
     finally:
         _PENDING = []
         for _, fig in figs:

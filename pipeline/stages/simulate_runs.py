@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import multiprocessing
 import os
 import sys
 import time
@@ -114,18 +113,7 @@ def run_all(planned: list[tuple[str, object, object]], planner, workers: int = 1
     global _PLANNED
     _PLANNED = [planned, planner]
     try:
-        ok = [run_one(0)]
-        rest = range(1, len(planned))
-        if workers <= 1 or len(rest) < 2 or "fork" not in multiprocessing.get_all_start_methods():
-            ok += [run_one(i) for i in rest]
-        else:
-            from . import ignore_sigint
-
-            # a Pool, not a ProcessPoolExecutor: on Ctrl-C (the workers ignore SIGINT) leaving the block terminates
-            # the workers at once, where the executor would wait for their runs (stale temporary folders of those
-            # runs are removed, under the lock, by the next start)
-            with multiprocessing.get_context("fork").Pool(min(workers, len(rest)), initializer=ignore_sigint) as pool:
-                ok += pool.map(run_one, rest, chunksize=1)
+        ok = [run_one(0), *io.forked_map(run_one, range(1, len(planned)), workers)]
     finally:
         _PLANNED = []
     return [run_id for (run_id, _, _), good in zip(planned, ok) if not good]
@@ -141,10 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         if args.workers is None:
-            env = os.environ.get("AGAT_WORKERS", "")
-            if env and not env.isdigit():
-                raise BadInput(f"AGAT_WORKERS = {env!r}: expected a number of processes")
-            args.workers = int(env) if env else io.save_workers()
+            args.workers = io.workers()
         listed = pipeline_config(args.pipeline).get("runs") or {}
         unknown = [r for r in args.runs if r not in listed]
         if unknown:
@@ -155,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
         if bad:
             raise BadInput(f"{args.pipeline}: run {bad[0]}: expected {{experiment: <name>, controller: <name>}}, got "
                            f"{listed[bad[0]]!r}")
-    except BadInput as err:
+    except (BadInput, ConfigError) as err:
         return fail(err)
 
     from . import cli, simulate

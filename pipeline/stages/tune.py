@@ -19,7 +19,8 @@ Writes ``<results_dir>/tune/`` (written aside, swapped in when every study has f
 with its reference point, the paper's gains as a point; the verdicts of ``analysis.tuning.compare_fronts`` between the
 proposed law and each Bullo–Murray law; the resolved configs with the sweeper's settings; provenance without
 timings) and ``fronts.png``/``fronts.pdf`` (every law's front, the paper's gains marked). Deterministic: fixed seeds,
-trials one after the other, no timings in any output.
+trials one after the other within a study, no timings in any output. The studies are independent: they are shared
+out to ``$AGAT_WORKERS`` forked processes (default: one per CPU), and the bytes do not depend on how many.
 """
 from __future__ import annotations
 
@@ -271,6 +272,7 @@ def run(args: list[str]) -> Path:
 
     overrides = [a for a in args if "=" in a]
     names = tune_names(args)
+    workers = io.workers()
     plans = []
     for name in names:  # every check before anything is written
         base = compose_study([f"tune={name}", *overrides], sweep=False)
@@ -285,37 +287,55 @@ def run(args: list[str]) -> Path:
     with io.output_lock(root, target):
         io.remove_stale(root, ["tune"])  # what an interrupted run left aside (it never replaced results/tune)
         with io.staged_dir(target) as staged:
-            _run_studies(plans, staged)
+            _run_studies(plans, staged, workers)
     return target
 
 
-def _run_studies(plans: list, staged: Path) -> None:
-    """Every planned study, its outputs written into ``staged`` (swapped in by the caller's ``io.staged_dir``)."""
+_STUDIES: list = []
+"""The planned studies of ``_run_studies`` and their sweep folders, inherited by its forked workers (by index)."""
+
+
+def _study(i: int) -> dict:
+    """The planned study ``_STUDIES[i]``: its paper point (the experiment's own gains), its trials and the sweeper's
+    Pareto set (``sweep_study``), and the sweeper's settings."""
+    (_, experiment, law, ov, plain), work = _STUDIES[i]
+    paper, _ = evaluate({**plain, "tune": {**plain["tune"], "gains": {k: None for k in plain["tune"]["gains"]}}})
+    trials, optuna_front = sweep_study(ov, work / f"{experiment}-{law}")
+    return {"paper": paper, "trials": trials, "optuna_front": optuna_front, "sweeper": sweeper_settings(ov)}
+
+
+def _run_studies(plans: list, staged: Path, workers: int = 1) -> None:
+    """Every planned study, its outputs written into ``staged`` (swapped in by the caller's ``io.staged_dir``). The
+    studies are independent (each its own sampler and seed, its trials one after the other), so ``workers`` forked
+    processes share them (``io.forked_map``) and the bytes do not depend on how many."""
     from ..plots.tuning import fronts_figure
     from .provenance import provenance
 
+    global _STUDIES
     work = Path(tempfile.mkdtemp(prefix=".sweep-", dir=staged))
     by_experiment: dict = {}
-    for name, experiment, law, ov, plain in plans:
-        family = plain["experiment"]["manifold"]
-        paper, _ = evaluate({**plain, "tune": {**plain["tune"], "gains": {k: None for k in plain["tune"]["gains"]}}})
-        trials, optuna_front = sweep_study(ov, work / f"{experiment}-{law}")
-        penalty = float(plain["tune"]["penalty"])
-        records, points = study_records(trials, penalty)
-        front_rows = [r for r in records if r["on_front"]]
-        run_plain, _ = trial_run_config({**plain, "tune": {**plain["tune"], "gains": {}}})
-        by_experiment.setdefault(experiment, {"family": family, "reference": plain["tune"]["reference_point"],
-                                              "studies": {}})["studies"][law] = {
-            "records": records, "points": points, "front_rows": front_rows,
-            "paper": {"gains": {k: run_plain["controller"].get(k) for k in ("kp", "p", "f_diss")},
-                      **paper.record()},
-            "optuna_agrees": optuna_front_agrees(optuna_front, front_rows, penalty),
-            "sweeper": sweeper_settings(ov), "config": {k: v for k, v in plain.items() if k != "tune"} | {
-                "tune": {k: v for k, v in plain["tune"].items() if k != "gains"}},
-        }
-        n_feasible = sum(r["feasible"] for r in records)
-        print(f"{experiment}/{law}: {len(records)} trials, {n_feasible} feasible, {len(front_rows)} on the front",
-              flush=True)  # print: Hydra's job logging (disabled for the trials) silences this module's logger
+    _STUDIES = [(plan, work) for plan in plans]
+    try:
+        for (name, experiment, law, ov, plain), done in zip(plans, io.forked_map(_study, range(len(plans)), workers)):
+            family = plain["experiment"]["manifold"]
+            penalty = float(plain["tune"]["penalty"])
+            records, points = study_records(done["trials"], penalty)
+            front_rows = [r for r in records if r["on_front"]]
+            run_plain, _ = trial_run_config({**plain, "tune": {**plain["tune"], "gains": {}}})
+            by_experiment.setdefault(experiment, {"family": family, "reference": plain["tune"]["reference_point"],
+                                                  "studies": {}})["studies"][law] = {
+                "records": records, "points": points, "front_rows": front_rows,
+                "paper": {"gains": {k: run_plain["controller"].get(k) for k in ("kp", "p", "f_diss")},
+                          **done["paper"].record()},
+                "optuna_agrees": optuna_front_agrees(done["optuna_front"], front_rows, penalty),
+                "sweeper": done["sweeper"], "config": {k: v for k, v in plain.items() if k != "tune"} | {
+                    "tune": {k: v for k, v in plain["tune"].items() if k != "gains"}},
+            }
+            n_feasible = sum(r["feasible"] for r in records)
+            print(f"{experiment}/{law}: {len(records)} trials, {n_feasible} feasible, {len(front_rows)} on the front",
+                  flush=True)  # print: Hydra's job logging (disabled for the trials) silences this module's logger
+    finally:
+        _STUDIES = []
     shutil.rmtree(work)
     for experiment, ex in by_experiment.items():
         out = staged / experiment

@@ -91,11 +91,13 @@ def test_the_paper_point_is_the_unmodified_experiment(toy):
     assert paper["iae"] == pytest.approx(iae, rel=1e-12) and paper["u_l2sq"] == pytest.approx(u2, rel=1e-12)
 
 
-def test_a_second_run_writes_the_same_bytes(toy, tmp_path):
-    """… and removes what an interrupted run left aside (its staged folder, never swapped in)."""
+def test_a_second_run_writes_the_same_bytes(toy, tmp_path, monkeypatch):
+    """… in one process, where the first shared its two studies out to forked workers (the CPUs of this machine,
+    ``io.workers``), and removes what an interrupted run left aside (its staged folder, never swapped in)."""
     _, out = toy
     stale = tmp_path / ".agat-tmp-tune@abcd1234"
     (stale / "so3_ic1").mkdir(parents=True)
+    monkeypatch.setenv("AGAT_WORKERS", "1")
     again = tune.run([*TOY, f"results_dir={tmp_path}"])
     assert not stale.exists()
     for name in ("trials_agat_lie.csv", "trials_bullo_murray.csv", "pareto.csv", "fronts.png"):
@@ -114,6 +116,10 @@ def test_an_unknown_search_space_is_refused_before_anything_is_written(tmp_path)
         tune.run(["nosuch", f"results_dir={tmp_path}"])
     with pytest.raises(ConfigError, match="tune.gains"):
         tune.run([*TOY, "+tune.gains.q_1=2.0", f"results_dir={tmp_path}"])
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("AGAT_WORKERS", "two")
+        with pytest.raises(ConfigError, match="AGAT_WORKERS = 'two': expected a number of processes"):
+            tune.run([*TOY, f"results_dir={tmp_path}"])
     assert list(tmp_path.iterdir()) == []
 
 
