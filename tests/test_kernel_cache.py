@@ -1,7 +1,10 @@
 """numba's on-disk cache holds for the compiled core across processes (issue 20): a closed loop's C-callable functions
-and the integrator that takes them are compiled in a first fresh process and loaded from the cache — not compiled —
-in a second one, for single runs and for basin batches (a ``prange`` kernel), and the integrator compiled for one loop
-serves another loop without compiling again (it is typed by the loops' function signatures, not by the loop)."""
+and the integrator that takes them are loaded from the cache — not compiled — in a fresh process, for single runs and
+for basin batches (a ``prange`` kernel), and the integrator serves every loop with one compiled version (it is typed by
+the loops' function signatures, not by the loop). The cache is this checkout's (``make test`` filled it in its
+``kernels`` step; a first process fills it where it lacks them): compiling into a cold cache and loading from it in a
+second process is tested on a small kernel, ``test_two_copies_of_the_sources_at_different_paths_share_one_cache``
+(a cold compile of the whole core costs ≈ 40 s of CPU)."""
 import json
 import os
 import subprocess
@@ -29,39 +32,46 @@ from pipeline.sim.core import integrate_batch, integrate_single
 from pipeline.sim.loop import CompiledLoop
 from pipeline.sim.single import simulate_grid
 from pipeline.sim.status import N_STATS
-name = sys.argv[1]
 p = so3_loop.params(1.0, [4.0, 4.5, 4.2], [-3.5, -3.5, -3.7], np.diag([4.0, 5.0, 6.3]), np.diag([1.0, 1.2, 2.0]))
-loop = CompiledLoop(so3_loop.LOOPS[name], p, so3_loop.DIM)
 x0 = np.concatenate([np.eye(3).ravel(), [1.0, 2.2, 5.1], np.eye(3).ravel(), [-0.8, -0.3, -0.5]])
 grid = np.linspace(0.0, 0.5, 6)
-out = (np.empty((6, 24)), np.empty(6), np.empty(N_STATS))
-simulate_grid(loop, x0, grid, "DOP853", 1e-9, 1e-11, np.inf, 1e6, 0, *out)
-simulate_batch(loop, np.tile(x0, (4, 1)), BatchSettings(horizon=0.5))
+field_hits = []
+for name in sys.argv[1:]:
+    loop = CompiledLoop(so3_loop.LOOPS[name], p, so3_loop.DIM)
+    out = (np.empty((6, 24)), np.empty(6), np.empty(N_STATS))
+    simulate_grid(loop, x0, grid, "DOP853", 1e-9, 1e-11, np.inf, 1e6, 0, *out)
+    simulate_batch(loop, np.tile(x0, (4, 1)), BatchSettings(horizon=0.5))
+    field_hits.append(loop.functions.field.cache_hits)
 print(json.dumps({{"compiled": compiled,
                    "single_hits": sum(integrate_single.stats.cache_hits.values()),
                    "batch_hits": sum(integrate_batch.stats.cache_hits.values()),
-                   "field_hits": loop.functions.field.cache_hits}}))
+                   "single_versions": len(integrate_single.overloads),
+                   "batch_versions": len(integrate_batch.overloads),
+                   "field_hits": field_hits}}))
 """
 
 
-def _run(tmp_path, name):
+def _run(*loops):
+    """The script in a fresh process on this checkout's cache (``pipeline._numba_cache_dir``, as a stage has it). Set
+    in its environment: the script imports numba before the package, and numba reads ``NUMBA_CACHE_DIR`` once, at
+    import (without it, it caches beside the sources, in ``__pycache__``)."""
+    from pipeline import _numba_cache_dir
+
     env = {k: v for k, v in os.environ.items() if k != "AGAT_NUMBA_CACHE_AUTO"}
-    env["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")
-    out = subprocess.run([sys.executable, "-c", SCRIPT.format(repo=str(REPO)), name], env=env, check=True,
+    env["NUMBA_CACHE_DIR"] = _numba_cache_dir(str(REPO / "pipeline"))
+    out = subprocess.run([sys.executable, "-c", SCRIPT.format(repo=str(REPO)), *loops], env=env, check=True,
                          capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
-def test_second_process_loads_the_compiled_core_from_the_cache(tmp_path):
-    first = _run(tmp_path, "agat_lie")
-    assert any(c.endswith("integrate_single") for c in first["compiled"])  # a cold cache: compiled here
-    assert any(c.endswith("integrate_batch") for c in first["compiled"])
-    second = _run(tmp_path, "agat_lie")
+def test_a_fresh_process_loads_the_compiled_core_from_the_cache_and_one_integrator_serves_two_loops():
+    loops = ("agat_lie", "bullo_murray")
+    _run(*loops)  # what the cache lacks is compiled and written here (nothing, after make test's kernels step)
+    second = _run(*loops)
     assert second["compiled"] == []  # nothing compiled: loop functions and integrator loaded from disk
-    assert second["single_hits"] == 1 and second["batch_hits"] == 1 and second["field_hits"] == 1
-    other = _run(tmp_path, "bullo_murray")  # another loop: its own field compiles, the integrator does not
-    assert not any("sim.core" in c or "sim.stepping" in c for c in other["compiled"])
-    assert other["single_hits"] == 1 and other["batch_hits"] == 1
+    assert second["field_hits"] == [1, 1]  # each loop's field: its machine code from the cache
+    assert second["single_hits"] == 1 and second["batch_hits"] == 1  # the integrators: loaded once …
+    assert second["single_versions"] == 1 and second["batch_versions"] == 1  # … and one version serves both loops
 
 
 COPY_SCRIPT = r"""
