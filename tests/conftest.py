@@ -2,6 +2,8 @@
 memory (nothing written)."""
 from __future__ import annotations
 
+import copy
+import functools
 import os
 import sys
 from pathlib import Path
@@ -25,7 +27,15 @@ CONF = CONF_DIR = REPO / "conf"
 
 
 def compose_plain(overrides: list[str]) -> dict:
-    """The resolved config of ``python -m pipeline.simulate <overrides>`` as plain containers."""
+    """The resolved config of ``python -m pipeline.simulate <overrides>`` as plain containers (a copy: the caller may
+    change it)."""
+    return copy.deepcopy(_composed(tuple(overrides)))
+
+
+@functools.lru_cache(maxsize=None)
+def _composed(overrides: tuple[str, ...]) -> dict:
+    """One Hydra composition per distinct ``overrides`` and test process (≈ 80 ms each; the files of conf/ do not
+    change during a session)."""
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         cfg = compose(config_name="config", overrides=list(overrides))
