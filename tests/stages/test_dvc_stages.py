@@ -101,3 +101,19 @@ def test_the_figures_of_every_listed_study_are_one_stage(tmp_path):
                                                       f"{dvc_stages.BASIN_SUMMARY}.pdf", f"{dvc_stages.BASIN_SUMMARY}.png"]
     assert all(next(iter(o.values()))["cache"] is False for o in stage["outs"])
     assert {"results/sweeps/s2_basin/outcomes.parquet", "results/sweeps/s2_basin/summary.json"} <= set(stage["deps"])
+
+
+def test_what_runs_leave_beside_the_sources_is_not_a_dependency():
+    """A stage depends on its code folders (pipeline/sim …): Python's and numba's caches there (``__pycache__``:
+    bytecode, numba's index locks when its cache falls back beside the sources) must not change their hash, or a
+    fresh clone would find every stage out of date."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    dvc = str(Path(sys.executable).parent / "dvc")
+    paths = ["pipeline/sim/__pycache__/core.integrate-78.py311.nbi.lock", "pipeline/geometry/__pycache__/so3.cpython.pyc"]
+    proc = subprocess.run([dvc, "check-ignore", *paths], cwd=REPO, capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.split() == paths, (proc.stdout, proc.stderr)
+    proc = subprocess.run([dvc, "check-ignore", "pipeline/sim/core.py"], cwd=REPO, capture_output=True, text=True)
+    assert proc.returncode == 1, proc.stdout  # the sources are not ignored
