@@ -56,3 +56,10 @@ def _numba_cache_dir(pkg: str | None = None) -> str:
 # is recomputed for this process's sources.
 if _os.environ.get("NUMBA_CACHE_DIR") in (None, _os.environ.get("AGAT_NUMBA_CACHE_AUTO")):
     _os.environ["NUMBA_CACHE_DIR"] = _os.environ["AGAT_NUMBA_CACHE_AUTO"] = _numba_cache_dir()
+    if "numba" in __import__("sys").modules:
+        # numba, imported before this package (a script's `import numba` first), read NUMBA_CACHE_DIR at its import
+        # and would file every kernel decorated before its first compile beside the sources (__pycache__), the rest
+        # here; it rereads the environment on request
+        from numba.core import config as _numba_config
+
+        _numba_config.reload_config()

@@ -115,3 +115,30 @@ def test_two_copies_of_the_sources_at_different_paths_share_one_cache(tmp_path):
     assert any("tangent_projector_k" in c for c in first["compiled"]) and first["hits"] == 0  # a cold cache
     assert second["compiled"] == [] and second["hits"] == 1  # the other copy's machine code, loaded
     assert sorted(p.name for p in (tmp_path / "cache").iterdir()) == ["pipeline", "pipeline.geometry"]
+
+
+NUMBA_FIRST = r"""
+import json, sys
+import numba  # before the package: numba reads NUMBA_CACHE_DIR (unset here) at its import
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from pipeline.geometry import sphere
+out = np.empty((3, 3))
+sphere.tangent_projector_k(np.array([0.0, 0.6, 0.8]), out)
+print(json.dumps({"cache_dir": numba.core.config.CACHE_DIR}))
+"""
+
+
+def test_a_script_that_imports_numba_first_still_caches_in_the_checkouts_cache(tmp_path):
+    """``pipeline`` sets NUMBA_CACHE_DIR to its own cache directory and has numba reread it: without that, a script
+    that imports numba before the package would file the kernels beside the sources (``__pycache__``)."""
+    import shutil
+
+    shutil.copytree(REPO / "pipeline", tmp_path / "pipeline", ignore=shutil.ignore_patterns("__pycache__"))
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "AGAT_NUMBA_CACHE_AUTO")}
+    out = subprocess.run([sys.executable, "-c", NUMBA_FIRST, str(tmp_path)], env=env, check=True, capture_output=True,
+                         text=True, cwd=tmp_path).stdout
+    cache = Path(json.loads(out.strip().splitlines()[-1])["cache_dir"])
+    assert cache.parent == tmp_path / ".numba_cache"
+    assert list((cache / "pipeline.geometry").glob("sphere.tangent_projector_k-*.nbi"))
+    assert not [p for p in (tmp_path / "pipeline").rglob("__pycache__/*") if p.suffix in (".nbi", ".nbc", ".lock")]
