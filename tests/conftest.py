@@ -85,13 +85,12 @@ def make_spec():
     return spec_for
 
 
-LONGEST_FIRST = ("tests/test_pipeline_e2e.py", "tests/test_kernel_cache.py", "tests/stages/test_bad_input.py",
-                 "tests/test_readme_commands.py", "tests/stages/test_config.py", "tests/stages/test_ctrl_c.py",
-                 "tests/stages/test_sweep_stage.py", "tests/sim/test_effort.py")
-"""Test files of ≥ 15 s each (``pytest --durations=0``, summed per file; together ≈ 280 of the suite's ≈ 450 s),
+LONGEST_FIRST = ("tests/test_pipeline_e2e.py", "tests/stages/test_bad_input.py", "tests/test_readme_commands.py",
+                 "tests/stages/test_ctrl_c.py", "tests/stages/test_sweep_stage.py", "tests/sim/test_effort.py")
+"""Test files of ≥ 15 s each (``pytest --durations=0``, summed per file; together ≈ 190 of the suite's ≈ 400 s),
 longest first. ``make test`` hands whole files to the workers (``--dist loadfile``) in collection order: started
-last, the end-to-end test (≈ 100 s) ran alone on one core while the other idled. Handed out first, the short files
-fill in around them (longest-processing-time-first scheduling)."""
+last, the end-to-end test (≈ 100 s then) ran alone on one core while the other idled. Handed out first, the short
+files fill in around them (longest-processing-time-first scheduling)."""
 
 
 def pytest_collection_modifyitems(config, items):

@@ -72,6 +72,12 @@ def deal(families: dict[str, list], jobs: int) -> list[list[str]]:
     return [o for o in out if o] or [[]]
 
 
+def group_seconds(families: dict[str, list], groups: list[list[str]]) -> list[float]:
+    """The cold compile time ``deal`` expects of each process (``weight``; the first's with the integrator's)."""
+    return [sum(weight(f, families[f]) for f in g) + (COMPILE_SECONDS["integrator"] if i == 0 else 0.0)
+            for i, g in enumerate(groups)]
+
+
 def _warm(args: tuple) -> dict:
     """One process: compile (or load) every loop of its families (C functions, the batch API its observables use),
     then the integrator if asked, with the first of those loops (single run and batch) — so that the integrator
@@ -150,7 +156,8 @@ def main(argv: list[str] | None = None) -> int:
     work = [({f: fams[f] for f in g}, args.pipeline.parent, i == 0) for i, g in enumerate(groups)]
     started = time.perf_counter()
     print(f"kernels: compiling or loading the loops of {', '.join(sorted(fams))} in {len(work)} process(es) "
-          f"(≈ 45 s of compiling on 2 cores in a fresh clone; loading, a few seconds)", flush=True)
+          f"(a cold cache: ≈ {max(group_seconds(fams, groups)):.0f} s of compiling, by COMPILE_SECONDS; a warm one: "
+          f"a few seconds of loading)", flush=True)
     if len(work) == 1:
         results = [_warm(work[0])]
     else:

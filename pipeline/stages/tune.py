@@ -316,7 +316,7 @@ def _run_studies(plans: list, staged: Path, workers: int = 1) -> None:
     by_experiment: dict = {}
     _STUDIES = [(plan, work) for plan in plans]
     try:
-        for (name, experiment, law, ov, plain), done in zip(plans, io.forked_map(_study, range(len(plans)), workers)):
+        for (_, experiment, law, ov, plain), done in zip(plans, io.forked_map(_study, range(len(plans)), workers)):
             family = plain["experiment"]["manifold"]
             penalty = float(plain["tune"]["penalty"])
             records, points = study_records(done["trials"], penalty)
